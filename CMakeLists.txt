@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# C is enabled because Debian's VTK config references MPI::MPI_C (see DESIGN.md).
+# C is enabled because Debian's VTK config references MPI::MPI_C (see docs/method.md).
 project(palpate VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -54,6 +54,25 @@ if(PALPATE_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+
+# A .deb for the lab's robot PC: `cpack -G DEB` in the build folder. Its dependencies are what the
+# installed files need at run time, not the build list of scripts/setup: the shared libraries
+# the binary links, found by dpkg-shlibdeps (PCL, VTK, Qt, OpenCV, KDL, libmodbus, SQLiteCpp,
+# yaml-cpp, GStreamer, ...), plus the GStreamer plugins KinovaCamera loads by name at run time,
+# which no linker sees (hardware/src/kinova_camera.cpp: rtspsrc, rtph264depay and rtpgstdepay are
+# in -good, avdec_h264 in -libav, videoconvert and appsink in -base).
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "gstreamer1.0-plugins-base, gstreamer1.0-plugins-good, gstreamer1.0-libav")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME palpate)
+set(CPACK_PACKAGE_CONTACT "Palpate developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Tactile saliency, tactile grasp poses and human-baseline studies on a Kinova Gen3")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
 
 if(PALPATE_BUILD_TESTS)
   enable_testing()

@@ -29,3 +29,11 @@ pkg_check_modules(LIBMODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1)
 add_library(palpate_modbus INTERFACE)
 add_library(palpate::modbus ALIAS palpate_modbus)
 target_link_libraries(palpate_modbus INTERFACE PkgConfig::LIBMODBUS)
+
+# GStreamer (libgstreamer1.0-dev, libgstreamer-plugins-base1.0-dev): the Kinova wrist camera's
+# RTSP streams. The plugins it loads at run time are listed in scripts/setup.
+pkg_check_modules(GSTREAMER REQUIRED IMPORTED_TARGET
+                  gstreamer-1.0>=1.20 gstreamer-app-1.0 gstreamer-video-1.0)
+add_library(palpate_gstreamer INTERFACE)
+add_library(palpate::gstreamer ALIAS palpate_gstreamer)
+target_link_libraries(palpate_gstreamer INTERFACE PkgConfig::GSTREAMER)

@@ -1,9 +1,11 @@
-# palpate_hardware: devices (arm, gripper, tactile pads, camera), Gen3 kinematics, the simulator
-# and prehensile probing. KDL and libmodbus are PRIVATE: no public header includes them.
+# palpate_hardware: device interfaces (arm, gripper, tactile pads, camera), the real drivers (the
+# Hand-E over libmodbus, the file camera, the Kinova wrist camera over RTSP), Gen3 kinematics and prehensile probing. KDL, libmodbus
+# and GStreamer are PRIVATE: no public header includes them. The simulated devices are in sim/
+# (palpate_hardware_sim); docs/architecture.md "Libraries and layers" says what each may use.
 palpate_add_library(palpate_hardware palpate::hardware)
 target_link_libraries(palpate_hardware
   PUBLIC palpate::core
-  PRIVATE palpate::kdl palpate::modbus ${OpenCV_LIBS} OpenMP::OpenMP_CXX Threads::Threads)
+  PRIVATE palpate::kdl palpate::modbus palpate::gstreamer ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(palpate_hardware SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-# openpty() lives in libutil on glibc < 2.34 (Debian 12 has 2.36, where it is in libc; harmless).
-target_link_libraries(palpate_hardware PRIVATE util)
+
+add_subdirectory(sim)

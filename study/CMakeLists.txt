@@ -1,4 +1,6 @@
-# palpate_study: study definition (YAML), protocol engine, SQLite session store, analysis, exports.
+# palpate_study: study definition (YAML), protocol engine, SQLite session store, analysis, exports,
+# the trial-backend interface and registry. The simulated and fake backends are in sim/
+# (palpate_study_sim); docs/architecture.md "Libraries and layers" says what each may use.
 find_package(yaml-cpp REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
@@ -29,3 +31,6 @@ target_include_directories(palpate_study PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen
 target_link_libraries(palpate_study
   PUBLIC palpate::core palpate::hardware nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp SQLiteCpp SQLite::SQLite3 Threads::Threads)
+
+add_subdirectory(sim)
+add_subdirectory(external)

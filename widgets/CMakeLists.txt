@@ -1,4 +1,4 @@
-# palpate_widgets: the Qt/VTK views and panels (DESIGN.md "How code is shaped", Qt/VTK).
+# palpate_widgets: the Qt/VTK views and panels (docs/architecture.md "How code is shaped", Qt/VTK).
 # Nothing below this folder includes a Qt or VTK header.
 
 # Imported targets are made global so that app/ and tests/ (sibling folders) can link them.

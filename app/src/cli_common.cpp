@@ -1,55 +1,15 @@
 #include "cli_common.h"
 
+#include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "palpate/core/error.h"
-#include "palpate/core/version.h"
 
 namespace palpate::app {
-
-using nlohmann::json;
-
-void ensureDirectory(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw Error("cannot create the output folder '" + dir + "': " + ec.message());
-  }
-}
-
-void writeJson(const std::string& path, const nlohmann::json& value) {
-  std::ofstream out(path);
-  out << value.dump(2) << "\n";
-  if (!out) throw Error("cannot write '" + path + "' (disk full or no permission?)");
-}
-
-nlohmann::json toJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-nlohmann::json toJson(const Eigen::Vector4d& v) { return {v[0], v[1], v[2], v[3]}; }
-
-nlohmann::json matrixJson(const Pose& pose) {
-  nlohmann::json m = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m.push_back(pose.matrix()(r, c));
-  return m;
-}
-
-nlohmann::json quaternionJson(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-
-nlohmann::json tactilePosesJson(const std::vector<TactilePose>& poses) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const TactilePose& p : poses) {
-    list.push_back({{"id", p.id},
-                    {"origin", toString(p.origin)},
-                    {"source_label", p.source_label},
-                    {"position", toJson(Eigen::Vector3d(p.frame.translation()))},
-                    {"quaternion_wxyz", quaternionJson(Eigen::Quaterniond(p.frame.linear()))},
-                    {"approach", toJson(Eigen::Vector3d(p.frame.linear().col(0)))},
-                    {"radius", p.radius}});
-  }
-  return list;
-}
 
 Eigen::Vector3d parseVector3(const std::string& text, const std::string& what) {
   std::string s = text;
@@ -88,54 +48,42 @@ void labelColor(int label, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b) {
   b = static_cast<std::uint8_t>(255 * (bb + m));
 }
 
-json graspJson(const Grasp& g) {
-  return {{"id", g.id},
-          {"position", toJson(g.position())},
-          {"quaternion_wxyz", quaternionJson(g.quaternion())},
-          {"approach", toJson(g.approach())},
-          {"closing", toJson(g.closing())},
-          {"axis", toJson(g.axis())},
-          {"width", g.width},
-          {"score", g.scores.score},
-          {"antipodal", g.scores.antipodal},
-          {"reachable", g.reachable}};
-}
-
-json selectionJson(const Selection& selection, const GraspPool& pool,
-                   const SelectionParams& params, const json& inputs) {
-  json selected = json::array(), grasps = json::array();
-  for (const SelectedGrasp& g : selection.grasps) {
-    json votes = json::array();
-    for (const SelectionVote& v : g.votes) {
-      votes.push_back({{"tactile_pose_id", v.tactile_pose_id},
-                       {"rank", v.rank},
-                       {"distance_m", v.distance},
-                       {"phi_rad", v.phi},
-                       {"geodesic_rad", v.geodesic},
-                       {"jaw_symmetric_rad", v.jaw_symmetric}});
+std::vector<std::string> injectiveNames(const std::vector<std::string>& inputs,
+                                        const std::vector<std::vector<std::string>>& candidates) {
+  PALPATE_CHECK(inputs.size() == candidates.size(), "injectiveNames: one candidate list per input");
+  std::vector<std::size_t> level(inputs.size(), 0);
+  auto name = [&](std::size_t i) { return candidates[i].at(level[i]); };
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::map<std::string, std::vector<std::size_t>> holders;
+    for (std::size_t i = 0; i < inputs.size(); ++i) holders[name(i)].push_back(i);
+    for (const auto& [n, who] : holders) {
+      if (who.size() < 2) continue;
+      // An input that has this name as an earlier choice than all the others keeps it (obj_pcd.pcd
+      // keeps obj_pcd when obj.pcd reaches it as a second choice); the others move on.
+      std::size_t lowest = level[who[0]], at_lowest = 0;
+      for (std::size_t i : who) lowest = std::min(lowest, level[i]);
+      for (std::size_t i : who) at_lowest += level[i] == lowest;
+      bool moved = false;
+      for (std::size_t i : who) {
+        if (at_lowest == 1 && level[i] == lowest) continue;
+        if (level[i] + 1 < candidates[i].size()) {
+          ++level[i];
+          moved = changed = true;
+        }
+      }
+      if (!moved) {
+        const std::string& a = inputs[who[0]];
+        const std::string& b = inputs[who[1]];
+        throw Error(a == b ? "the input '" + a + "' is given twice; give each input once"
+                           : "the inputs '" + a + "' and '" + b + "' would both write to '" + n +
+                                 "'; rename one of them (nothing was written)");
+      }
     }
-    selected.push_back({{"id", g.grasp_id}, {"chosen_by", votes}});
-    grasps.push_back(graspJson(pool.grasps.at(g.pool_index)));
   }
-  json per_pose = json::array();
-  for (const PoseSelection& p : selection.poses) {
-    per_pose.push_back({{"tactile_pose_id", p.tactile_pose_id},
-                        {"radius_m", p.radius},
-                        {"candidates", p.candidates},
-                        {"chosen_ids", p.chosen_ids}});
-  }
-  return {{"software_version", kVersion},
-          {"inputs", inputs},
-          {"params",
-           {{"per_pose", params.per_pose},
-            {"radius_override_m", params.radius_override},
-            {"reachable_only", params.reachable_only},
-            {"ranking", toString(params.ranking)}}},
-          {"n_a", selection.n_a()},
-          {"grasp_ids", selection.graspIds()},
-          {"selected", selected},
-          {"tactile_poses", per_pose},
-          {"grasps", grasps}};
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < inputs.size(); ++i) out.push_back(name(i));
+  return out;
 }
 
 }  // namespace palpate::app

@@ -4,34 +4,21 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 
 #include "palpate/core/cloud_io.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/selection.h"
 #include "palpate/core/types.h"
 
 namespace palpate::app {
 
-// Output folder: created if missing; throws palpate::Error when it cannot be.
-void ensureDirectory(const std::string& dir);
-// Writes pretty JSON; throws palpate::Error on failure.
-void writeJson(const std::string& path, const nlohmann::json& value);
-
-nlohmann::json toJson(const Eigen::Vector3d& v);
-nlohmann::json toJson(const Eigen::Vector4d& v);
-nlohmann::json matrixJson(const Pose& pose);  // row-major 16 numbers
-nlohmann::json quaternionJson(const Eigen::Quaterniond& q);  // [w, x, y, z]
-// tactile_poses.json (DESIGN "Command-line outputs"): a list of id, origin, source_label,
-// position, quaternion_wxyz, approach, radius; what `palpate select --tactile-poses` reads.
-nlohmann::json tactilePosesJson(const std::vector<TactilePose>& poses);
-
-// One grasp, pool-style (the stable keys of pool.json): what compare and probe read back.
-nlohmann::json graspJson(const Grasp& g);
-// selection.json (DESIGN "Command-line outputs"): software version, `inputs` as given, params,
-// n_a, grasp_ids, per grasp the tactile poses that chose it, per pose its radius and candidates,
-// and the selected grasps pool-style. `pool` is the pool the selection was made on.
-nlohmann::json selectionJson(const Selection& selection, const GraspPool& pool,
-                             const SelectionParams& params, const nlohmann::json& inputs);
+// Output folder names for several inputs that cannot collide (checked before any work): each
+// input lists its candidate names, most preferred first; while a name is shared, the inputs
+// holding it move on to their next candidate (except one that holds it as an earlier choice than
+// all the others, which keeps it). Throws palpate::Error naming two inputs whose last
+// candidates still collide (or an input given twice).
+std::vector<std::string> injectiveNames(const std::vector<std::string>& inputs,
+                                        const std::vector<std::vector<std::string>>& candidates);
 
 // Parses "x,y,z" (metres); throws palpate::Error naming `what`.
 Eigen::Vector3d parseVector3(const std::string& text, const std::string& what);

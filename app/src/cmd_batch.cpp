@@ -4,7 +4,9 @@
 // Every *.pcd / *.ply under DIR (recursive, sorted by relative path) gets OUT/<relative path
 // without extension>/ with summary.json (saliency), tactile_poses.json, pool.json, selection.json
 // and, written last and atomically, done.json. A later run skips a cloud whose done.json matches
-// the input's size, mtime and a hash of the parameters (resumable; --force redoes it). --shard i/n
+// the input's size, mtime, a hash of the parameters and the hashes of the outputs it lists
+// (resumable; a changed or truncated output is redone; --force redoes it). Output folders are
+// named injectively before any work (docs/robustness.md). --shard i/n
 // takes the files whose sorted index % n == i - 1, so that Slurm array jobs or GNU parallel split a
 // dataset without overlap and without talking to each other. A cloud that fails gets
 // OUT/<stem>/error.json and the batch goes on; the exit code is then 1.
@@ -30,15 +32,12 @@
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
-#include "palpate/core/grasp_pool.h"
 #include "palpate/core/grasp_pool_io.h"
 #include "palpate/core/hand_geometry.h"
-#include "palpate/core/saliency.h"
-#include "palpate/core/scene.h"
-#include "palpate/core/selection.h"
-#include "palpate/core/tactile_poses.h"
+#include "palpate/core/pipeline.h"
 #include "palpate/core/version.h"
 
 namespace palpate::app {
@@ -49,7 +48,7 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 // Version of the done.json layout; part of the params hash, so a change redoes old outputs.
-constexpr int kDoneFormat = 1;
+constexpr int kDoneFormat = 2;  // 2: "outputs" hashes
 
 struct BatchOptions {
   std::string dir;
@@ -65,19 +64,9 @@ struct BatchOptions {
   // Object mode: the pool's table plane (z = 0 in the cloud's frame, unless these say otherwise).
   bool on_table = false;
   bool no_table = false;
-  // Saliency (paper III-B).
-  int normal_k = NormalParams{}.k;
-  double normal_radius = 0.0;  // m, 0 = k nearest
-  // Pool (III-C).
+  // The method's parameters that the flags set (saliency III-B, pool and selection III-C).
+  MethodParams method;
   std::string hand;  // gripper geometry JSON, "" = Robotiq Hand-E
-  std::size_t samples = PoolParams{}.samples;
-  std::size_t min = PoolParams{}.min_grasps;
-  std::size_t max = PoolParams{}.max_grasps;
-  std::uint64_t seed = PoolParams{}.seed;
-  int threads = 0;
-  // Selection (III-C).
-  int per_pose = SelectionParams{}.per_pose;
-  double radius = 0.0;  // m, 0 = each pose's own radius
   bool include_unreachable = false;
 };
 
@@ -146,15 +135,18 @@ std::vector<Item> findClouds(const fs::path& dir, const fs::path& out) {
     items.push_back(item);
   }
   std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.rel < b.rel; });
-  // a/x.pcd and a/x.ply would share OUT/a/x: give both their extension (OUT/a/x_pcd, OUT/a/x_ply).
-  std::map<std::string, int> stems;
-  auto stemOf = [](const Item& i) { return fs::path(i.rel).replace_extension().generic_string(); };
-  for (const Item& i : items) ++stems[stemOf(i)];
-  for (Item& i : items) {
-    std::string stem = stemOf(i);
-    if (stems[stem] > 1) stem += "_" + fs::path(i.rel).extension().string().substr(1);
-    i.out_dir = out / fs::path(stem);
+  // a/x.pcd and a/x.ply would share OUT/a/x: give both their extension (OUT/a/x_pcd, OUT/a/x_ply);
+  // if that is another input's name too (a/x_pcd.pcd), the file name itself (OUT/a/x.pcd).
+  std::vector<std::string> rels;
+  std::vector<std::vector<std::string>> candidates;
+  for (const Item& i : items) {
+    const std::string stem = fs::path(i.rel).replace_extension().generic_string();
+    rels.push_back(i.rel);
+    candidates.push_back(
+        {stem, stem + "_" + fs::path(i.rel).extension().string().substr(1), i.rel});
   }
+  const std::vector<std::string> names = injectiveNames(rels, candidates);
+  for (std::size_t k = 0; k < items.size(); ++k) items[k].out_dir = out / fs::path(names[k]);
   return items;
 }
 
@@ -227,19 +219,24 @@ json paramsJson(const BatchOptions& o) {
             {"units", o.units},
             {"mesh_samples", o.mesh_samples},
             {"scene", o.scene},
-            {"saliency", {{"normal_k", o.normal_k}, {"normal_radius_m", o.normal_radius}}},
+            {"saliency",
+             {{"normal_k", o.method.saliency.normals.k},
+              {"normal_radius_m", o.method.saliency.normals.radius}}},
             {"pool",
              {{"hand", o.hand},
-              {"samples", o.samples},
-              {"min", o.min},
-              {"max", o.max},
-              {"seed", o.seed},
+              {"samples", o.method.pool.samples},
+              {"min", o.method.pool.min_grasps},
+              {"max", o.method.pool.max_grasps},
+              {"seed", o.method.pool.seed},
               {"on_table", o.on_table},
               {"no_table", o.no_table}}},
             {"selection",
-             {{"per_pose", o.per_pose},
-              {"radius_override_m", o.radius},
+             {{"per_pose", o.method.selection.per_pose},
+              {"radius_override_m", o.method.selection.radius_override},
               {"include_unreachable", o.include_unreachable}}}};
+  if (o.method.selection.max_grasps > 0) {  // absent: old hashes hold
+    p["selection"]["max_grasps"] = o.method.selection.max_grasps;
+  }
   if (o.scene) p["scene_object"] = o.object;
   // The contents of referenced files count, not only their names.
   if (!o.hand.empty()) p["pool"]["hand_hash"] = fnv1a64Hex(fileBytes(o.hand, "hand geometry"));
@@ -260,6 +257,21 @@ json readJsonOrNull(const fs::path& path) {
   }
 }
 
+// The outputs a done.json vouches for, with their FNV-1a 64 hashes ("" for a missing file).
+constexpr const char* kOutputs[] = {"summary.json", "tactile_poses.json", "pool.json",
+                                    "selection.json"};
+
+json outputHashes(const fs::path& dir) {
+  json h = json::object();
+  for (const char* f : kOutputs) {
+    std::ifstream in(dir / f, std::ios::binary);
+    std::stringstream ss;
+    if (in) ss << in.rdbuf();
+    h[f] = in ? fnv1a64Hex(ss.str()) : "";
+  }
+  return h;
+}
+
 bool isDone(const Item& item, const FileStamp& stamp, const std::string& params_hash) {
   const json d = readJsonOrNull(item.out_dir / "done.json");
   if (!d.is_object()) return false;
@@ -268,12 +280,10 @@ bool isDone(const Item& item, const FileStamp& stamp, const std::string& params_
       !eq("params_hash", params_hash)) {
     return false;
   }
-  for (const char* f : {"summary.json", "tactile_poses.json", "pool.json", "selection.json"}) {
-    if (!fs::exists(item.out_dir / f)) return false;  // someone deleted an output
-  }
+  // Every output as it was written: a deleted, truncated or edited one is redone.
+  if (!d.contains("outputs") || d["outputs"] != outputHashes(item.out_dir)) return false;
   return true;
 }
-
 
 // The result of one cloud, for the progress line and the summary table.
 struct Outcome {
@@ -300,113 +310,71 @@ void processCloud(const BatchOptions& o, const Item& item, const FileStamp& stam
   load.units = unitsFromString(o.units);
   load.mesh_samples = o.mesh_samples;
   const LoadedCloud loaded = loadCloud(item.input.string(), load);
-  CloudPtr object = loaded.cloud;
   r.points = loaded.finite_points;
 
-  PoolParams pool_params;
-  pool_params.samples = o.samples;
-  pool_params.min_grasps = o.min;
-  pool_params.max_grasps = o.max;
-  pool_params.seed = o.seed;
-  pool_params.threads = o.threads;
-  pool_params.use_table = !o.no_table;
-  json scene_json = nullptr;
+  MethodParams method = o.method;
+  method.pool.use_table = !o.no_table;
+  method.selection.reachable_only = !o.include_unreachable;
+  PipelineOptions run;
   if (o.scene) {
-    stage = "scene";
     ScenePrep prep;
     prep.object_index = o.object;
     if (!o.camera_pose.empty()) prep.base_from_camera = loadPose(o.camera_pose);
-    const Scene scene = prepareScene(*loaded.cloud, prep);
-    if (scene.objects.empty() || scene.object_of_interest < 0) {
-      throw Error("no object found above the table; check the capture with `palpate segment`");
-    }
-    object = scene.objects[scene.object_of_interest].cloud;
-    pool_params.table_plane = scene.table_plane;
-    r.points = object->size();
+    run.scene = prep;
+  }
+  run.rest_on_table = o.on_table;
+  run.hand = o.hand.empty() ? robotiqHandE() : loadHandGeometry(o.hand);
+  run.input_name = "'" + item.rel + "'";
+  run.progress = [&stage](const char* name) { stage = name; };
+
+  const PipelineResult result = runTactilePipeline(loaded.cloud, method, run);
+  const SaliencyMap& map = *result.saliency;
+  const std::vector<TactilePose>& poses = result.tactile_poses;
+  const GraspPool& pool = *result.pool;
+  json scene_json = nullptr;
+  if (result.scene) {
+    const Scene& scene = *result.scene;
+    r.points = result.object->size();
     scene_json = {{"capture_points", loaded.finite_points},
                   {"objects", scene.objects.size()},
                   {"object", scene.object_of_interest},
-                  {"object_points", object->size()},
-                  {"table_plane", toJson(scene.table_plane)}};
-  } else if (o.on_table) {
-    float zmin = std::numeric_limits<float>::infinity();
-    for (const PointT& p : *object)
-      if (std::isfinite(p.z)) zmin = std::min(zmin, p.z);
-    auto shifted = std::make_shared<Cloud>(*object);
-    for (PointT& p : *shifted) p.z -= zmin;
-    object = shifted;
+                  {"object_points", result.object->size()},
+                  {"table_plane", vectorJson(scene.table_plane)}};
   }
-
-  stage = "saliency";
-  auto t0 = Clock::now();
-  SaliencyParams sal;
-  sal.normals.k = o.normal_k;
-  sal.normals.radius = o.normal_radius;
-  const SaliencyMap map = computeSaliency(*object, sal);
-  stage = "tactile poses";
-  const std::vector<TactilePose> poses = tactilePoses(*object, map);
-  r.saliency_ms = msSince(t0);
+  r.saliency_ms = result.timings.saliency + result.timings.poses;
   r.poses = poses.size();
-
-  stage = "pool";
-  t0 = Clock::now();
-  const HandGeometry hand = o.hand.empty() ? robotiqHandE() : loadHandGeometry(o.hand);
-  const GraspPool pool = generateGraspPool(*object, hand, pool_params);
-  r.pool_ms = msSince(t0);
+  r.pool_ms = result.timings.pool;
   r.pool = pool.grasps.size();
-  if (pool.stats.kept < o.min) {
+  if (pool.stats.kept < method.pool.min_grasps) {
     r.warnings.push_back("only " + std::to_string(pool.stats.kept) + " grasps, fewer than --min " +
-                         std::to_string(o.min));
+                         std::to_string(method.pool.min_grasps));
   }
-
-  stage = "selection";
-  t0 = Clock::now();
-  SelectionParams sel_params;
-  sel_params.per_pose = o.per_pose;
-  sel_params.radius_override = o.radius;
-  sel_params.reachable_only = !o.include_unreachable;
-  const Selection sel = selectTactileGrasps(poses, pool, sel_params);
-  r.selection_ms = msSince(t0);
+  if (!result.selection) {
+    stage = "selection";
+    checkSelectionInputs(poses, pool, method.selection);  // throws what is missing
+  }
+  const Selection& sel = *result.selection;
+  r.selection_ms = result.timings.selection;
   r.n_a = sel.n_a();
   if (sel.n_a() == 0) r.warnings.push_back("no pool grasp within the radius of any tactile pose");
 
   stage = "write";
   const std::string rel = item.rel;
-  json summary = {{"input", rel},
-                  {"points", map.points},
-                  {"finite_points", map.finite_points},
-                  {"regions_large", map.regions.large()},
-                  {"regions_small", map.regions.small()},
-                  {"edge_points", map.regions.edge_points},
-                  {"supervoxels", map.supervoxels.supervoxels.size()},
-                  {"salient_points", map.salient_points},
-                  {"tactile_poses", poses.size()},
-                  {"timings_ms",
-                   {{"neighbours", map.timings.neighbours},
-                    {"normals", map.timings.normals},
-                    {"regions", map.timings.regions},
-                    {"areas", map.timings.areas},
-                    {"voxels", map.timings.voxels},
-                    {"fpfh", map.timings.fpfh},
-                    {"supervoxels", map.timings.supervoxels},
-                    {"saliency", map.timings.saliency},
-                    {"total", map.timings.total}}}};
+  json summary = saliencyRunJson(map, poses.size(), result.timings.poses, method.saliency);
+  summary["input"] = rel;
   if (!scene_json.is_null()) summary["scene"] = scene_json;
-  writeJson((item.out_dir / "summary.json").string(), summary);
-  writeJson((item.out_dir / "tactile_poses.json").string(), tactilePosesJson(poses));
+  writeJsonFile((item.out_dir / "summary.json").string(), summary);
+  saveTactilePoses((item.out_dir / "tactile_poses.json").string(), poses);
   saveGraspPool((item.out_dir / "pool.json").string(), pool);
-
-  writeJson((item.out_dir / "selection.json").string(),
-            selectionJson(sel, pool, sel_params,
-                          {{"object", rel},
-                           {"pool", "pool.json"},
-                           {"tactile_poses", "tactile_poses.json"}}));
+  saveSelection((item.out_dir / "selection.json").string(), sel, pool, method.selection,
+                {{"object", rel}, {"pool", "pool.json"}, {"tactile_poses", "tactile_poses.json"}});
 
   // Last: the marker that makes a later run skip this cloud.
   const json done = {{"input", rel},
                      {"input_size", stamp.size},
                      {"input_mtime_ns", stamp.mtime_ns},
                      {"params_hash", params_hash},
+                     {"outputs", outputHashes(item.out_dir)},
                      {"params", params},
                      {"points", r.points},
                      {"tactile_poses", r.poses},
@@ -571,10 +539,12 @@ const RegisterCommand kRegister("batch", [](CLI::App& parent) {
   cmd->add_flag("--force", o->force, "Redo clouds whose done.json matches");
   cmd->add_option("--units", o->units, "Units of the files: m or mm")->capture_default_str();
   cmd->add_option("--mesh-samples", o->mesh_samples, "Points sampled from a mesh file")
+      ->check(wholeNumberIn(1, kMaxMeshSamples, "points sampled from a mesh"))
       ->capture_default_str();
   cmd->add_flag("--scene", o->scene,
                 "Each file is a capture: segment it (table, clusters) and use object --object");
   cmd->add_option("--object", o->object, "With --scene: object index (0 = largest)")
+      ->check(wholeNumberIn(0, kMaxObjectIndex, "an object index, 0 = the largest"))
       ->capture_default_str();
   cmd->add_option("--camera-pose", o->camera_pose,
                   "With --scene: base_from_camera (4x4 row-major matrix file) for every capture")
@@ -582,24 +552,13 @@ const RegisterCommand kRegister("batch", [](CLI::App& parent) {
   cmd->add_flag("--on-table", o->on_table,
                 "Object clouds: shift each so that its lowest point is on the table z = 0");
   cmd->add_flag("--no-table", o->no_table, "Object clouds: no table check in the pool");
-  cmd->add_option("--normal-k", o->normal_k, "Neighbours for normals")->capture_default_str();
-  cmd->add_option("--normal-radius", o->normal_radius,
-                  "Normal scale (m); > 0 uses all neighbours within it instead of k")
-      ->capture_default_str();
+  for (const char* flag : {"--normal-k", "--normal-radius"}) addMethodFlag(cmd, o->method, flag);
   cmd->add_option("--hand", o->hand, "Gripper geometry JSON (default: Robotiq Hand-E with pads)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--samples", o->samples, "Pool: surface samples per batch")
-      ->capture_default_str();
-  cmd->add_option("--min", o->min, "Pool: keep sampling until this many grasps")
-      ->capture_default_str();
-  cmd->add_option("--max", o->max, "Pool: diversity cut to this many grasps (0 = none)")
-      ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Pool: random seed")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "OpenMP threads (0 = default; results do not change)");
-  cmd->add_option("--per-pose", o->per_pose, "Selection: n grasps kept per tactile pose")
-      ->capture_default_str();
-  cmd->add_option("--radius", o->radius, "Selection: match radius (m); 0 = each pose's own")
-      ->capture_default_str();
+  for (const char* flag : {"--samples", "--min", "--max", "--seed", "--threads", "--per-pose",
+                           "--radius", "--max-grasps"}) {
+    addMethodFlag(cmd, o->method, flag);
+  }
   cmd->add_flag("--include-unreachable", o->include_unreachable,
                 "Selection: also grasps the arm cannot reach");
   cmd->callback([o] { runBatch(*o); });

@@ -14,11 +14,13 @@
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/error.h"
 #include "palpate/core/statistics.h"
 #include "palpate/core/tactile_data.h"
 #include "palpate/core/trial_metrics.h"
 #include "palpate/core/version.h"
+#include "palpate/hardware/probe.h"
 
 namespace palpate::app {
 namespace {
@@ -28,114 +30,23 @@ using nlohmann::json;
 
 constexpr double kRadToDeg = 57.29577951308232;
 
-// --- Private minimal reader of grasp files -------------------------------------------------------
-// Reads the pose-carrying fields of pool.json / selection.json entries (DESIGN "Command-line
-// outputs": id, position, quaternion_wxyz, width). Core's pool JSON I/O (issue 4) is the full
-// reader; this one only needs frames, so it stays here until that lands.
-
-json readJsonFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open the " + what + " file '" + path + "'");
-  try {
-    json j;
-    in >> j;
-    return j;
-  } catch (const json::exception& e) {
-    throw Error(what + " file '" + path + "' is not valid JSON: " + e.what());
-  }
-}
-
-Eigen::VectorXd numbers(const json& j, std::size_t n, const std::string& where) {
-  if (!j.is_array() || j.size() != n) {
-    throw Error(where + ": expected an array of " + std::to_string(n) + " numbers");
-  }
-  Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!j[i].is_number()) throw Error(where + ": expected numbers");
-    v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
-  }
-  if (!v.allFinite()) throw Error(where + ": the numbers must be finite");
-  return v;
-}
-
-Grasp graspFromJson(const json& j, const std::string& where) {
-  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_integer()) {
-    throw Error(where + ": a grasp needs an integer 'id'");
-  }
-  Grasp g;
-  g.id = j["id"].get<int>();
-  const std::string at = where + " grasp " + std::to_string(g.id);
-  if (!j.contains("position") || !j.contains("quaternion_wxyz")) {
-    throw Error(at + ": needs 'position' (m) and 'quaternion_wxyz'");
-  }
-  const Eigen::VectorXd p = numbers(j["position"], 3, at + " 'position'");
-  const Eigen::VectorXd q = numbers(j["quaternion_wxyz"], 4, at + " 'quaternion_wxyz'");
-  if (q.norm() < 1e-9) throw Error(at + ": 'quaternion_wxyz' has zero norm");
-  g.frame = Pose::Identity();
-  g.frame.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  g.frame.translation() = p.head<3>();
-  if (j.contains("width") && j["width"].is_number()) g.width = j["width"].get<double>();
-  return g;
-}
-
-std::vector<Grasp> graspList(const json& list, const std::string& where) {
-  std::vector<Grasp> out;
-  for (std::size_t i = 0; i < list.size(); ++i) out.push_back(graspFromJson(list[i], where));
-  return out;
-}
-
-std::vector<Grasp> pickIds(const std::vector<Grasp>& from, const json& ids,
-                           const std::string& where, const std::string& source) {
-  std::map<int, const Grasp*> by_id;
-  for (const Grasp& g : from) by_id[g.id] = &g;
-  std::vector<Grasp> out;
-  for (const json& id : ids) {
-    if (!id.is_number_integer()) throw Error(where + ": 'grasp_ids' must be integers");
-    auto it = by_id.find(id.get<int>());
-    if (it == by_id.end()) {
-      throw Error(where + ": grasp id " + std::to_string(id.get<int>()) + " is not in " + source);
-    }
-    out.push_back(*it->second);
-  }
-  return out;
-}
-
-// A grasp set: a top-level list of grasps, {"grasps": [...]} (pool.json, selection.json), or
-// {"grasp_ids": [...]} resolved in --pool. With both keys, grasp_ids picks from grasps.
-std::vector<Grasp> loadGraspSet(const std::string& path, const std::string& pool_path,
-                                const std::string& what) {
-  const json j = readJsonFile(path, what);
-  const std::string where = what + " file '" + path + "'";
-  std::vector<Grasp> set;
-  if (j.is_array()) {
-    set = graspList(j, where);
-  } else if (j.is_object() && j.contains("grasp_ids") && !pool_path.empty()) {
-    const json pool = readJsonFile(pool_path, "pool");
-    if (!pool.contains("grasps")) throw Error("pool file '" + pool_path + "' has no 'grasps'");
-    set = pickIds(graspList(pool["grasps"], "pool file '" + pool_path + "'"), j["grasp_ids"], where,
-                  "the pool '" + pool_path + "'");
-  } else if (j.is_object() && j.contains("grasps") && j["grasps"].is_array()) {
-    set = graspList(j["grasps"], where);
-    if (j.contains("grasp_ids")) set = pickIds(set, j["grasp_ids"], where, "its 'grasps'");
-  } else if (j.is_object() && j.contains("grasp_ids")) {
-    throw Error(where + " lists only 'grasp_ids'; pass --pool POOL.json to look up their poses");
-  } else {
-    throw Error(where + ": expected a 'grasps' list (pool.json, selection.json) or 'grasp_ids'");
-  }
-  if (set.empty()) throw Error(where + " holds no grasps");
-  return set;
-}
-
-// Probes: DIR/human/*.json and DIR/algorithm/*.json, one file per probe (tactile_data.h format),
-// read in file-name order.
+// Probes: DIR/human/*.json and DIR/algorithm/*.json, one probe file per probe (file_formats.h, as
+// `palpate probe` or a lab's runner writes them), read in file-name order; each pad's observation
+// is derived from its frames with the default tactile model (hw::observationOf).
 std::vector<ProbeObservation> loadProbes(const fs::path& dir) {
   std::vector<ProbeObservation> probes;
   if (!fs::is_directory(dir)) return probes;
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+    // summary.json is the run's index that `palpate probe` writes beside its probe files.
+    if (e.is_regular_file() && e.path().extension() == ".json" &&
+        e.path().filename() != "summary.json") {
+      files.push_back(e.path());
+    }
   std::sort(files.begin(), files.end());
-  for (const auto& f : files) probes.push_back(readProbeObservationJson(f.string()));
+  for (const auto& f : files) {
+    probes.push_back(hw::observationOf(readProbeFile(f.string(), std::nullopt), hw::ProbeParams{}));
+  }
   return probes;
 }
 
@@ -176,6 +87,12 @@ struct CompareOptions {
 void runCompare(const CompareOptions& o) {
   const std::vector<Grasp> human = loadGraspSet(o.human, o.pool, "human grasp");
   const std::vector<Grasp> algorithm = loadGraspSet(o.algorithm, o.pool, "algorithm grasp");
+  if (human.size() != algorithm.size()) {
+    throw Error("the human file '" + o.human + "' holds " + std::to_string(human.size()) +
+                " grasps and the algorithm's '" + o.algorithm +
+                "' n_a = " + std::to_string(algorithm.size()) +
+                "; the subject picks exactly n_a grasps (paper IV): compare sets of one size");
+  }
   const TrialMetrics m = computeTrialMetrics(human, algorithm);
 
   std::cout << std::fixed << "compare: " << algorithm.size() << " algorithm vs " << human.size()
@@ -284,7 +201,7 @@ void runCompare(const CompareOptions& o) {
   }
   if (!o.out.empty()) {
     ensureDirectory(o.out);
-    writeJson((fs::path(o.out) / "compare.json").string(), result);
+    writeJsonFile((fs::path(o.out) / "compare.json").string(), result);
   }
 }
 
@@ -307,7 +224,9 @@ const RegisterCommand kRegister("compare", [](CLI::App& parent) {
                   "Folder with human/ and algorithm/ probe files (<name>.json, one per probe)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--out", o->out, "Folder for compare.json");
-  cmd->add_option("--seed", o->seed, "Seed of the bootstrap intervals")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the bootstrap intervals")
+      ->check(seedNumber("the seed of the bootstrap intervals"))
+      ->capture_default_str();
   cmd->callback([o] { runCompare(*o); });
 });
 

@@ -1,20 +1,26 @@
-// palpate grasps OBJECT --out DIR: the grasp pool on an object cloud (paper III-C, DESIGN.md
+// palpate grasps OBJECT --out DIR: the grasp pool on an object cloud (paper III-C, docs/method.md
 // "Grasp pool"): DIR/pool.json, DIR/pool.csv and DIR/grippers.ply (gripper outlines).
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/grasp_pool.h"
 #include "palpate/core/grasp_pool_io.h"
 #include "palpate/core/hand_geometry.h"
+#include "palpate/core/pad_footprint.h"
+#include "palpate/core/pipeline.h"
 
 namespace palpate::app {
 namespace {
@@ -25,11 +31,7 @@ struct GraspsOptions {
   std::string units = "m";
   std::string hand;
   std::string table;
-  std::size_t samples = 500;
-  std::size_t min = 200;
-  std::size_t max = 500;
-  std::uint64_t seed = 1;
-  int threads = 0;
+  MethodParams method;  // the pool section is this command's
   bool no_table = false;
   bool on_table = false;
 };
@@ -87,32 +89,29 @@ void runGrasps(const GraspsOptions& o) {
   LoadOptions load;
   load.units = unitsFromString(o.units);
   const LoadedCloud loaded = loadCloud(o.input, load);
-  Cloud cloud = *loaded.cloud;
-  if (o.on_table) {
-    float zmin = std::numeric_limits<float>::infinity();
-    for (const PointT& p : cloud)
-      if (std::isfinite(p.z)) zmin = std::min(zmin, p.z);
-    for (PointT& p : cloud) p.z -= zmin;
-  }
   const HandGeometry hand = o.hand.empty() ? robotiqHandE() : loadHandGeometry(o.hand);
-  PoolParams params;
-  params.samples = o.samples;
-  params.min_grasps = o.min;
-  params.max_grasps = o.max;
-  params.seed = o.seed;
-  params.threads = o.threads;
-  params.use_table = !o.no_table;
-  if (!o.table.empty()) params.table_plane = parsePlane(o.table);
-  PoolDiagnostics diag;
-  GraspPool pool;
+  MethodParams method = o.method;
+  method.pool.use_table = !o.no_table;
+  if (!o.table.empty()) method.pool.table_plane = parsePlane(o.table);
+  PipelineOptions run;
+  run.rest_on_table = o.on_table;
+  run.saliency = false;
+  run.selection = false;
+  run.hand = hand;
+  run.input_name = "'" + o.input + "'";
+  PipelineResult result;
   try {
-    pool = generateGraspPool(cloud, hand, params, {}, &diag);
+    result = runTactilePipeline(loaded.cloud, method, run);
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.find("below the table") == std::string::npos) throw;
     throw Error("'" + o.input + "': " + what + " (here: --on-table puts the lowest point on " +
                 "z = 0, --no-table skips the check)");
   }
+  const GraspPool& pool = *result.pool;
+  const PoolDiagnostics& diag = result.pool_diagnostics;
+  const Cloud& cloud = *result.object;
+  const PoolParams& params = method.pool;
 
   ensureDirectory(o.out);
   namespace fs = std::filesystem;
@@ -130,9 +129,28 @@ void runGrasps(const GraspsOptions& o) {
             << pool.stats.feasible - diag.duplicates << ", kept " << pool.stats.kept << " in "
             << std::fixed << std::setprecision(1) << pool.stats.time_ms << " ms -> " << o.out
             << "\n";
-  if (pool.stats.kept < o.min) {
+  // Where the pads face the object (core/pad_footprint.h): the median pad offset along the
+  // approach (> 0: the material lies towards the fingertips) and the median pad coverage.
+  if (!pool.grasps.empty()) {
+    std::vector<double> offset, coverage;
+    for (const Grasp& g : pool.grasps) {
+      const PadFootprint f = padFootprint(cloud, g, hand);
+      if (std::isfinite(f.offset_m)) offset.push_back(f.offset_m);
+      coverage.push_back(g.scores.pad_coverage);
+    }
+    auto median = [](std::vector<double> v) {
+      if (v.empty()) return std::nan("");
+      std::sort(v.begin(), v.end());
+      const std::size_t n = v.size();
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    std::cout << "pads: median offset " << std::setprecision(1) << median(offset) * 1000.0
+              << " mm over " << offset.size() << " grasps, median coverage " << std::setprecision(2)
+              << median(coverage) << "\n";
+  }
+  if (pool.stats.kept < params.min_grasps) {
     throw Error("only " + std::to_string(pool.stats.kept) + " grasps, fewer than --min " +
-                std::to_string(o.min) +
+                std::to_string(params.min_grasps) +
                 " (files written anyway); the object may be wider than "
                 "the gripper's stroke, or not in the base frame (Z up, table at z = 0: try "
                 "--on-table), or give more --samples");
@@ -147,15 +165,14 @@ const RegisterCommand kRegister("grasps", [](CLI::App& parent) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--samples", o->samples, "Surface samples per batch")->capture_default_str();
-  cmd->add_option("--min", o->min, "Keep sampling batches until this many grasps are kept")
+  for (const char* flag :
+       {"--samples", "--min", "--max", "--seed", "--threads", "--centre-on-pads"}) {
+    addMethodFlag(cmd, o->method, flag);
+  }
+  cmd->add_option("--hand", o->hand, "Gripper geometry JSON (default: Robotiq Hand-E with pads)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--units", o->units, "Units of the file: m or mm")
       ->capture_default_str();
-  cmd->add_option("--max", o->max, "Diversity-preserving cut to this many grasps (0 = none)")
-      ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Random seed (same seed, same pool)")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "OpenMP threads (0 = default)");
-  cmd->add_option("--hand", o->hand, "Gripper geometry JSON (default: Robotiq Hand-E with pads)");
-  cmd->add_option("--units", o->units, "Units of the file: m or mm")->capture_default_str();
   cmd->add_option("--table", o->table,
                   "Table plane 'a,b,c,d' in the cloud's frame (default z = 0)");
   cmd->add_flag("--no-table", o->no_table, "No table: skip the table check");

@@ -1,7 +1,9 @@
 // palpate probe --object MESH --grasps POOL.json --ids 3,7 --out DIR: executes grasps on the
-// simulated robot (Gen3 + Hand-E + tactile pads, DESIGN.md "Prehensile probing") and writes one
-// record per grasp as JSON plus the pads' pressure images as PNG.
+// simulated robot (Gen3 + Hand-E + tactile pads, docs/method.md "Prehensile probing") and writes one
+// probe file per grasp (file_formats.h, the layout external runners write; the device's detail
+// under "device") plus the pads' mean pressure images as PNG, and summary.json.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,13 +13,14 @@
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/grasp_pool_io.h"
 #include "palpate/core/scene.h"
-#include "palpate/hardware/mesh_bvh.h"
 #include "palpate/hardware/probe.h"
-#include "palpate/hardware/sim_rig.h"
+#include "palpate/hardware/sim/mesh_bvh.h"
+#include "palpate/hardware/sim/sim_rig.h"
 
 namespace palpate::app {
 namespace {
@@ -33,85 +36,11 @@ struct ProbeOptions {
   std::string units = "m";
   std::string object_pose;
   std::string base_pose;
-  double squeeze_mm = 1.5;
+  double squeeze_mm = 0.0;        // 0 = force-limited
+  double squeeze_force_n = 20.0;  // the Hand-E's grip force setting
   int frames = 10;
   std::uint64_t seed = 7;
 };
-
-std::vector<int> parseIds(const std::string& text) {
-  std::vector<int> ids;
-  std::string s = text;
-  for (char& c : s)
-    if (c == ',') c = ' ';
-  std::istringstream is(s);
-  std::string tok;
-  while (is >> tok) {
-    try {
-      std::size_t used = 0;
-      ids.push_back(std::stoi(tok, &used));
-      if (used != tok.size()) throw std::invalid_argument(tok);
-    } catch (const std::exception&) {
-      throw Error("--ids: '" + tok + "' is not a grasp id; give ids as '3,7'");
-    }
-  }
-  return ids;
-}
-
-json frameJson(const hw::PressureFrame& f) {
-  return {{"t_ms", hw::toMilliseconds(f.stamp.time_since_epoch())}, {"pressure_kpa", f.kpa}};
-}
-
-json recordJson(const hw::ProbeRecord& r, const std::array<std::string, 2>& images) {
-  json pads = json::array();
-  for (int k = 0; k < 2; ++k) {
-    const auto& pad = r.pads[k];
-    json contacts = json::array();
-    for (const auto& c : pad.contacts) {
-      contacts.push_back({{"row", c.row},
-                          {"col", c.col},
-                          {"pressure_kpa", c.pressure_kpa},
-                          {"compression_m", c.compression},
-                          {"pad_m", toJson(c.pad)},
-                          {"base_m", toJson(c.base)},
-                          {"world_m", toJson(Eigen::Vector3d(r.world_from_base * c.base))}});
-    }
-    json frames = json::array();
-    for (const auto& f : pad.frames) frames.push_back(frameJson(f));
-    pads.push_back({{"pad", k},
-                    {"base_from_pad", matrixJson(pad.base_from_pad)},
-                    {"world_from_pad", matrixJson(r.world_from_base * pad.base_from_pad)},
-                    {"frames", frames},
-                    {"mean_pressure_kpa", pad.mean.kpa},
-                    {"max_pressure_kpa", pad.mean.kpa.empty() ? 0.0 : pad.mean.max()},
-                    {"contacts", contacts},
-                    {"image", images[k]}});
-  }
-  json timings = json::array();
-  for (const auto& t : r.timings) {
-    timings.push_back(
-        {{"step", hw::toString(t.step)}, {"start_ms", t.start_ms}, {"duration_ms", t.duration_ms}});
-  }
-  json fault = nullptr;
-  if (r.outcome == hw::ProbeOutcome::kFault) {
-    fault = {{"code", hw::toString(r.fault.code)},
-             {"message", r.fault.message},
-             {"step", hw::toString(r.fault_step)}};
-  }
-  return {{"grasp_id", r.grasp_id},
-          {"outcome", hw::toString(r.outcome)},
-          {"fault", fault},
-          {"contact_by_gripper", r.contact_by_gripper},
-          {"contact_by_pressure", r.contact_by_pressure},
-          {"contact_width_m", r.contact_width},
-          {"squeezed_width_m", r.squeezed_width},
-          {"world_from_tcp", matrixJson(r.world_from_tcp)},
-          {"world_from_base", matrixJson(r.world_from_base)},
-          {"taxel_rows", 10},
-          {"taxel_cols", 18},
-          {"timings_ms", timings},
-          {"total_ms", r.total_ms},
-          {"pads", pads}};
-}
 
 void runProbe(const ProbeOptions& o) {
   LoadOptions load;
@@ -121,11 +50,20 @@ void runProbe(const ProbeOptions& o) {
   const std::vector<Grasp> pool = loadGraspPool(o.grasps).grasps;
   std::map<int, Grasp> by_id;
   for (const auto& g : pool) by_id[g.id] = g;
-  std::vector<int> ids = o.ids.empty() ? std::vector<int>{} : parseIds(o.ids);
+  std::vector<int> ids = o.ids.empty() ? std::vector<int>{} : parseGraspIdList(o.ids, "--ids");
   if (o.ids.empty()) {
     for (const auto& g : pool) ids.push_back(g.id);
   }
   if (ids.empty()) throw Error("no grasp to probe: the pool '" + o.grasps + "' is empty");
+  // Each grasp once: the outputs are named by grasp id, so a repeated id would overwrite its own
+  // record and the summary would count probes that were not kept.
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const auto n = std::count(ids.begin(), ids.end(), ids[i]);
+    if (n > 1 && std::find(ids.begin(), ids.end(), ids[i]) == ids.begin() + i) {
+      throw Error("--ids: grasp " + std::to_string(ids[i]) + " is listed " + std::to_string(n) +
+                  " times; list each grasp once (e.g. --ids 3,7)");
+    }
+  }
   for (int id : ids) {
     if (!by_id.count(id)) {
       throw Error("--ids: grasp " + std::to_string(id) + " is not in '" + o.grasps + "' (" +
@@ -134,6 +72,10 @@ void runProbe(const ProbeOptions& o) {
   }
   if (!(o.squeeze_mm >= 0 && o.squeeze_mm <= 10)) {
     throw Error("--squeeze-mm " + std::to_string(o.squeeze_mm) + " is outside [0, 10] mm");
+  }
+  if (!(o.squeeze_force_n >= 20 && o.squeeze_force_n <= 130)) {
+    throw Error("--squeeze-force " + std::to_string(o.squeeze_force_n) +
+                " N is outside the Hand-E's [20, 130] N; give a force in that range");
   }
   if (o.frames < 1) throw Error("--frames must be >= 1");
 
@@ -144,23 +86,34 @@ void runProbe(const ProbeOptions& o) {
   hw::SimRig rig = hw::makeSimRig(bvh, rig_params);
   hw::ProbeParams params;
   params.squeeze = o.squeeze_mm * 1e-3;
+  params.squeeze_force = o.squeeze_force_n;
   params.frames = o.frames;
   params.foam = rig_params.tactile.foam;
+  if (o.frames > hw::maxRecordFrames(params)) {
+    throw Error("--frames " + std::to_string(o.frames) + ": at " +
+                std::to_string(static_cast<int>(hw::toMilliseconds(params.frame_period))) +
+                " ms per frame the recording would outlast the probe's " +
+                std::to_string(static_cast<int>(hw::toMilliseconds(params.record_timeout))) +
+                " ms record timeout; use at most --frames " +
+                std::to_string(hw::maxRecordFrames(params)));
+  }
 
   ensureDirectory(o.out);
   json summary = json::array();
   int contact = 0, none = 0, faults = 0;
   for (int id : ids) {
     const hw::ProbeRecord rec = hw::probeGrasp(rig.devices(), by_id.at(id), params);
-    std::array<std::string, 2> images;
+    ProbeFile probe_file = hw::probeFileOf(rec, "");  // outside a study: no trial id
     for (int k = 0; k < 2; ++k) {
-      if (rec.pads[k].frames.empty()) continue;
-      images[k] = "probe_" + std::to_string(id) + "_pad" + std::to_string(k) + ".png";
-      hw::writePressurePng((fs::path(o.out) / images[k]).string(), rec.pads[k].mean,
+      // A probe that faulted while recording has frames but no mean: no image, no file.
+      if (rec.pads[k].frames.empty() || rec.pads[k].mean.kpa.empty()) continue;
+      const std::string image = "probe_" + std::to_string(id) + "_pad" + std::to_string(k) + ".png";
+      hw::writePressurePng((fs::path(o.out) / image).string(), rec.pads[k].mean,
                            rig_params.tactile.nominal.full_scale_kpa);
+      probe_file.device["pads"][k]["image"] = image;
     }
-    const std::string file = "probe_" + std::to_string(id) + ".json";
-    writeJson((fs::path(o.out) / file).string(), recordJson(rec, images));
+    const std::string file = probeFileName(id);
+    writeProbeFile((fs::path(o.out) / file).string(), probe_file);
     json item = {{"grasp_id", id},
                  {"outcome", hw::toString(rec.outcome)},
                  {"file", file},
@@ -183,16 +136,17 @@ void runProbe(const ProbeOptions& o) {
     }
     summary.push_back(item);
   }
-  writeJson((fs::path(o.out) / "summary.json").string(),
-            {{"object", o.object},
-             {"grasps", o.grasps},
-             {"backend", "sim"},
-             {"seed", o.seed},
-             {"squeeze_m", params.squeeze},
-             {"frames", params.frames},
-             {"world_from_base", matrixJson(rig_params.kinematics.world_from_base)},
-             {"world_from_object", matrixJson(rig_params.world_from_object)},
-             {"probes", summary}});
+  writeJsonFile((fs::path(o.out) / "summary.json").string(),
+                {{"object", o.object},
+                 {"grasps", o.grasps},
+                 {"backend", "sim"},
+                 {"seed", o.seed},
+                 {"squeeze_m", params.squeeze},
+                 {"squeeze_force_n", params.squeeze_force},
+                 {"frames", params.frames},
+                 {"world_from_base", matrixJson(rig_params.kinematics.world_from_base)},
+                 {"world_from_object", matrixJson(rig_params.world_from_object)},
+                 {"probes", summary}});
   std::cout << "probed " << ids.size() << " grasp(s) of " << fs::path(o.object).filename().string()
             << " on the simulated robot: " << contact << " with contact, " << none << " without, "
             << faults << " fault(s) -> " << o.out << "\n";
@@ -215,10 +169,20 @@ const RegisterCommand kRegister("probe", [](CLI::App& parent) {
                   "world_from_object as a 4x4 row-major matrix (text or JSON); default identity");
   cmd->add_option("--base-pose", o->base_pose,
                   "world_from_base of the robot (4x4); default 0.5 m behind the origin along -Y");
-  cmd->add_option("--squeeze-mm", o->squeeze_mm, "Squeeze after contact (mm)")
+  cmd->add_option("--squeeze-mm", o->squeeze_mm,
+                  "Squeeze after contact (mm); 0 = close until the grip force stops the jaws")
+      ->check(numberIn(0, 10, "a squeeze in mm"))
       ->capture_default_str();
-  cmd->add_option("--frames", o->frames, "Tactile frames recorded per pad")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the simulated sensor noise")->capture_default_str();
+  cmd->add_option("--squeeze-force", o->squeeze_force_n,
+                  "Grip force of the squeeze (N, 20-130, the Hand-E's force register)")
+      ->check(numberIn(20, 130, "a grip force in N"))
+      ->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Tactile frames recorded per pad")
+      ->check(wholeNumberIn(1, 100000, "frames per pad"))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the simulated sensor noise")
+      ->check(seedNumber("the seed of the sensor noise"))
+      ->capture_default_str();
   cmd->callback([o] { runProbe(*o); });
 });
 

@@ -1,11 +1,14 @@
 // palpate render CLOUD --layer rgb|regions|supervoxels|saliency|pool --out file.png: a headless
-// screenshot of the 3D view (offscreen VTK; needs an X display such as Xvfb's).
+// screenshot of the 3D view (offscreen VTK; needs an X display such as Xvfb's). --subject-view
+// draws what the subject sees (RGB, the pool's markers, no algorithm picks, no poses); without
+// --pool the object alone from exactly the same camera (framed on the object).
 
 #include <iostream>
 #include <memory>
 
 #include "command_registry.h"
 #include "gui_inputs.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/saliency.h"
@@ -27,8 +30,11 @@ struct RenderCliOptions {
   std::string units = "m";
   int width = 1024;
   int height = 768;
-  double point_size = 3.0;
+  double point_size = 0.0;  // 0 = from the cloud's spacing
+  double pool_opacity = 1.0;
   bool no_color_bar = false;
+  bool subject_view = false;
+  bool no_depth_shading = false;
 };
 
 widgets::StandardView viewFromString(const std::string& text) {
@@ -53,6 +59,21 @@ void runRender(const RenderCliOptions& o) {
   options.point_size = o.point_size;
   options.color_bar = !o.no_color_bar;
   options.view = viewFromString(o.view);
+  options.pool_opacity = o.pool_opacity;
+  options.depth_shading = !o.no_depth_shading;
+  if (o.subject_view) {
+    // What the subject's view shows by default (docs/subject_view.md): the RGB object and the
+    // pool's markers; the subject never sees the algorithm's picks or the tactile poses.
+    if (o.layer != "rgb" && o.layer != "pool") {
+      throw Error("--subject-view shows the RGB layer; drop --layer " + o.layer);
+    }
+    if (!o.selection.empty() || !o.poses.empty()) {
+      throw Error("--subject-view shows no algorithm picks and no tactile poses; drop --selection "
+                  "and --poses");
+    }
+    options.color_bar = false;
+    options.algorithm_picks = false;
+  }
 
   const std::string source = o.layer_file.empty() ? o.cloud : o.layer_file;
   auto property = [&](const char* name) {
@@ -65,7 +86,7 @@ void runRender(const RenderCliOptions& o) {
     return v;
   };
   if (o.layer == "pool") {
-    if (o.pool.empty()) {
+    if (o.pool.empty() && !o.subject_view) {
       throw Error("--layer pool needs --pool pool.json (written by `palpate grasps`)");
     }
     options.layer = widgets::ColorLayer::kRgb;
@@ -98,10 +119,10 @@ void runRender(const RenderCliOptions& o) {
     case widgets::ColorLayer::kRgb:
       break;
   }
-  if (!o.pool.empty()) content.grasps = loadPoolJson(o.pool).grasps;
-  if (!o.poses.empty()) content.tactile_poses = loadTactilePosesJson(o.poses);
+  if (!o.pool.empty()) content.grasps = loadGraspPool(o.pool).grasps;
+  if (!o.poses.empty()) content.tactile_poses = loadTactilePoses(o.poses);
   if (!o.selection.empty()) content.algorithm_pick_ids = loadSelectionIds(o.selection);
-  if (!o.subject_ids.empty()) content.subject_pick_ids = parseIdList(o.subject_ids, "--subject");
+  if (!o.subject_ids.empty()) content.subject_pick_ids = parseGraspIdList(o.subject_ids, "--subject");
 
   const widgets::RenderedImage image = widgets::renderOffscreen(content, options);
   widgets::writePng(image, o.out);
@@ -132,7 +153,8 @@ const RegisterCommand kRegister("render", [](CLI::App& parent) {
   cmd->add_option("--out", o->out, "PNG file to write")->required();
   cmd->add_option("--layer-file", o->layer_file,
                   "File with the layer's per-point property, same points as CLOUD");
-  cmd->add_option("--pool", o->pool, "pool.json: draw the grasp pool as gripper outlines");
+  cmd->add_option("--pool", o->pool,
+                  "pool.json: draw the grasp pool (light markers; picks as gripper outlines)");
   cmd->add_option("--poses", o->poses, "tactile_poses.json: draw the tactile poses (Fig. 3)");
   cmd->add_option("--selection", o->selection,
                   "selection.json: draw the algorithm's picks in blue (Fig. 6)");
@@ -140,7 +162,15 @@ const RegisterCommand kRegister("render", [](CLI::App& parent) {
   cmd->add_option("--view", o->view, "front|back|left|right|top|bottom|isometric");
   cmd->add_option("--width", o->width, "Image width (px)");
   cmd->add_option("--height", o->height, "Image height (px)");
-  cmd->add_option("--point-size", o->point_size, "Point size (px)");
+  cmd->add_option("--point-size", o->point_size,
+                  "Point size (px); 0 = from the cloud's point spacing")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--pool-opacity", o->pool_opacity, "Opacity of the pool's markers, 0-1")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--subject-view", o->subject_view,
+                "The subject's default view: RGB and the pool's markers (with --pool), no "
+                "algorithm picks; without --pool the object alone from the same camera");
+  cmd->add_flag("--no-depth-shading", o->no_depth_shading, "Without eye-dome lighting");
   cmd->add_option("--units", o->units, "Units of the cloud file: m | mm");
   cmd->add_flag("--no-color-bar", o->no_color_bar, "Hide the saliency colour bar");
   cmd->callback([o] { runRender(*o); });

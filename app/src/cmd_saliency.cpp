@@ -1,5 +1,5 @@
 // palpate saliency CLOUD --out DIR: the tactile saliency map and tactile grasp poses of one object
-// (paper III-B, III-C; DESIGN.md "Command-line outputs").
+// (paper III-B, III-C; docs/method.md "Command-line outputs").
 
 #include <chrono>
 #include <cmath>
@@ -13,8 +13,10 @@
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/core/pipeline.h"
 #include "palpate/core/saliency.h"
 #include "palpate/core/scene.h"
 #include "palpate/core/tactile_poses.h"
@@ -28,11 +30,7 @@ struct SaliencyOptions {
   std::string units = "m";
   int object = -1;
   std::string camera_pose;
-  int normal_k = NormalParams{}.k;
-  double normal_radius = 0.0;
-  double interconnection_radius = SaliencyParams{}.interconnection_radius;
-  int interconnection_k = SaliencyParams{}.interconnection_k;
-  bool supervoxel_boundaries = false;
+  MethodParams method;  // the saliency section is this command's
 };
 
 struct Rgb {
@@ -174,82 +172,37 @@ void runSaliency(const SaliencyOptions& o) {
   LoadOptions load;
   load.units = unitsFromString(o.units);
   const LoadedCloud loaded = loadCloud(o.input, load);
-  CloudPtr object = loaded.cloud;
+  PipelineOptions run;
+  run.pool = false;
+  run.selection = false;
+  run.input_name = "'" + o.input + "'";
   std::string source = "object";
   if (o.object >= 0) {
     ScenePrep prep;
     prep.object_index = o.object;
     if (!o.camera_pose.empty()) prep.base_from_camera = loadPose(o.camera_pose);
-    const Scene scene = prepareScene(*loaded.cloud, prep);
-    if (scene.objects.empty()) {
-      throw Error("no object found above the table in '" + o.input +
-                  "'; check the capture, or run `palpate segment` to see the scene");
-    }
-    object = scene.objects[scene.object_of_interest].cloud;
+    run.scene = prep;
     source = "scene object " + std::to_string(o.object);
   }
-  SaliencyParams params;
-  params.normals.k = o.normal_k;
-  params.normals.radius = o.normal_radius;
-  params.interconnection_radius = o.interconnection_radius;
-  params.interconnection_k = o.interconnection_k;
-  params.supervoxel_interconnections = o.supervoxel_boundaries;
-  const SaliencyMap map = computeSaliency(*object, params);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<TactilePose> poses = tactilePoses(*object, map);
-  const double poses_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const PipelineResult result = runTactilePipeline(loaded.cloud, o.method, run);
+  const CloudPtr object = result.object;
+  const SaliencyMap& map = *result.saliency;
+  const std::vector<TactilePose>& poses = result.tactile_poses;
+  const double poses_ms = result.timings.poses;
 
   ensureDirectory(o.out);
   writeMaps(o.out, *object, map);
   writePoses((fs::path(o.out) / "tactile_poses.ply").string(), poses);
-  writeJson((fs::path(o.out) / "tactile_poses.json").string(), tactilePosesJson(poses));
+  saveTactilePoses((fs::path(o.out) / "tactile_poses.json").string(), poses);
   if (o.object >= 0) saveCloud((fs::path(o.out) / "object.pcd").string(), *object);
+
+  nlohmann::json summary = saliencyRunJson(map, poses.size(), poses_ms, o.method.saliency);
+  summary["input"] = o.input;
+  summary["source"] = source;
+  writeJsonFile((fs::path(o.out) / "summary.json").string(), summary);
 
   const SaliencyTimings& tm = map.timings;
   const std::size_t large = map.regions.large(), small = map.regions.small();
-  nlohmann::json summary = {{"input", o.input},
-                            {"source", source},
-                            {"points", map.points},
-                            {"finite_points", map.finite_points},
-                            {"regions_large", large},
-                            {"regions_small", small},
-                            {"edge_points", map.regions.edge_points},
-                            {"voxels", map.supervoxels.voxels.size()},
-                            {"supervoxels", map.supervoxels.supervoxels.size()},
-                            {"salient_points", map.salient_points},
-                            {"tactile_poses", poses.size()},
-                            {"region_areas_m2", nlohmann::json::array()},
-                            {"timings_ms",
-                             {{"neighbours", tm.neighbours},
-                              {"normals", tm.normals},
-                              {"regions", tm.regions},
-                              {"areas", tm.areas},
-                              {"voxels", tm.voxels},
-                              {"fpfh", tm.fpfh},
-                              {"supervoxels", tm.supervoxels},
-                              {"saliency", tm.saliency},
-                              {"poses", poses_ms},
-                              {"total", tm.total + poses_ms}}},
-                            {"params",
-                             {{"normal_k", params.normals.k},
-                              {"normal_radius_m", params.normals.radius},
-                              {"smoothness_angle_rad", params.regions.smoothness_angle},
-                              {"curvature_threshold", params.regions.curvature_threshold},
-                              {"region_k", params.regions.k},
-                              {"min_region_points", params.regions.min_points},
-                              {"patch_area_m2", params.regions.patch_area},
-                              {"voxel_resolution_m", params.supervoxels.voxel_resolution},
-                              {"seed_resolution_m", params.supervoxels.seed_resolution},
-                              {"interconnection_radius_m", params.interconnection_radius},
-                              {"interconnection_k", params.interconnection_k},
-                              {"supervoxel_interconnections", params.supervoxel_interconnections},
-                              {"sigma_m", params.sigma}}}};
-  for (const SmoothRegion& r : map.regions.regions)
-    summary["region_areas_m2"].push_back(
-        {{"points", r.indices.size()}, {"area", r.area}, {"large", r.large}});
-  writeJson((fs::path(o.out) / "summary.json").string(), summary);
-
   const double pct = map.finite_points ? 100.0 * map.salient_points / map.finite_points : 0.0;
   std::cout << fs::path(o.input).filename().string() << ": " << map.finite_points
             << " points, regions " << large << " large / " << small << " small, "
@@ -273,22 +226,15 @@ const RegisterCommand kRegister("saliency", [](CLI::App& parent) {
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->add_option("--units", o->units, "Units of the file: m or mm")->capture_default_str();
   cmd->add_option("--object", o->object,
-                  "Treat the input as a scene: segment it and use object N (0 = largest)");
+                  "Treat the input as a scene: segment it and use object N (0 = largest)")
+      ->check(wholeNumberIn(0, kMaxObjectIndex, "an object index, 0 = the largest"));
   cmd->add_option("--camera-pose", o->camera_pose,
-                  "With --object: base_from_camera as a 4x4 row-major matrix file");
-  cmd->add_option("--normal-k", o->normal_k, "Neighbours for normals")->capture_default_str();
-  cmd->add_option("--normal-radius", o->normal_radius,
-                  "Normal scale (m); > 0 uses all neighbours within it instead of k")
-      ->capture_default_str();
-  cmd->add_option("--interconnection-radius", o->interconnection_radius,
-                  "Distance (m) within which another label makes a point salient")
-      ->capture_default_str();
-  cmd->add_option("--interconnection-k", o->interconnection_k,
-                  "Nearest points checked for another label (0 = all within the radius)")
-      ->capture_default_str();
-  cmd->add_flag("--supervoxel-boundaries", o->supervoxel_boundaries,
-                "Also count boundaries between supervoxels of one region as interconnections "
-                "(the paper's literal reading; marks most of a large region salient)");
+                  "With --object: base_from_camera as a 4x4 row-major matrix file")
+      ->check(CLI::ExistingFile);
+  for (const char* flag : {"--normal-k", "--normal-radius", "--interconnection-radius",
+                           "--interconnection-k", "--supervoxel-boundaries"}) {
+    addMethodFlag(cmd, o->method, flag);
+  }
   cmd->callback([o] { runSaliency(*o); });
 });
 

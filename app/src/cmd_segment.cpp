@@ -1,14 +1,16 @@
 // palpate segment SCENE --out DIR: from an RGB-D capture to the objects on the table (paper III-A).
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <sstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/scene.h"
@@ -47,7 +49,8 @@ SegmentRow segmentOne(const SegmentOptions& o, const std::string& input, const s
   if (!o.camera_xyz_rpy.empty()) {
     const auto& v = o.camera_xyz_rpy;
     constexpr double kDeg = M_PI / 180.0;
-    prep.base_from_camera = poseFromXyzRpy({v[0], v[1], v[2]}, {v[3] * kDeg, v[4] * kDeg, v[5] * kDeg});
+    prep.base_from_camera =
+        poseFromXyzRpy({v[0], v[1], v[2]}, {v[3] * kDeg, v[4] * kDeg, v[5] * kDeg});
   }
   if (o.object >= 0) prep.object_index = o.object;
   if (!o.seed_point.empty()) prep.seed_point = parseVector3(o.seed_point, "--seed-point");
@@ -57,40 +60,23 @@ SegmentRow segmentOne(const SegmentOptions& o, const std::string& input, const s
 
   ensureDirectory(out);
   namespace fs = std::filesystem;
-  nlohmann::json objects = nlohmann::json::array();
+  std::vector<std::string> files;
   Cloud coloured;
   for (const auto& obj : scene.objects) {
-    const std::string file = "object_" + std::to_string(obj.index) + ".pcd";
-    saveCloud((fs::path(out) / file).string(), *obj.cloud);
-    objects.push_back({{"index", obj.index},
-                       {"points", obj.indices.size()},
-                       {"centroid", toJson(obj.centroid)},
-                       {"extent", toJson(Eigen::Vector3d(obj.extent()))},
-                       {"file", file}});
+    files.push_back("object_" + std::to_string(obj.index) + ".pcd");
+    saveCloud((fs::path(out) / files.back()).string(), *obj.cloud);
     for (PointT p : obj.cloud->points) {
       labelColor(obj.index, p.r, p.g, p.b);
       coloured.push_back(p);
     }
   }
   if (!coloured.empty()) saveCloud((fs::path(out) / "objects.ply").string(), coloured);
-  nlohmann::json summary = {
-      {"input", input},
-      {"format", loaded.format},
-      {"points", loaded.cloud->size()},
-      {"finite_points", loaded.finite_points},
-      {"base_from_camera", matrixJson(scene.base_from_camera)},
-      {"table_plane", toJson(scene.table_plane)},
-      {"table_inliers", scene.table_inliers},
-      {"above_table", scene.above_table},
-      {"after_outliers", scene.after_outliers},
-      {"objects", objects},
-      {"object_of_interest", scene.object_of_interest},
-      {"timings_ms",
-       {{"plane", scene.timings.plane_ms},
-        {"crop", scene.timings.crop_ms},
-        {"outliers", scene.timings.outliers_ms},
-        {"clustering", scene.timings.clustering_ms}}}};
-  writeJson((fs::path(out) / "summary.json").string(), summary);
+  nlohmann::json summary = sceneSummaryJson(scene, files);
+  summary["input"] = input;
+  summary["format"] = loaded.format;
+  summary["points"] = loaded.cloud->size();
+  summary["finite_points"] = loaded.finite_points;
+  writeJsonFile((fs::path(out) / "summary.json").string(), summary);
 
   SegmentRow row;
   row.file = fs::path(input).filename().string();
@@ -129,12 +115,31 @@ void runSegment(const SegmentOptions& o) {
   }
   // Several scenes: one folder each, and a table.
   std::cout << std::left << std::setw(38) << "file" << std::right << std::setw(9) << "points"
-            << std::setw(9) << "finite" << std::setw(9) << "objects" << std::setw(10)
-            << "OOI pts" << "  " << std::left << std::setw(22) << "OOI size (cm)" << std::right
-            << std::setw(8) << "ms" << "\n";
-  int failures = 0;
+            << std::setw(9) << "finite" << std::setw(9) << "objects" << std::setw(10) << "OOI pts"
+            << "  " << std::left << std::setw(22) << "OOI size (cm)" << std::right << std::setw(8)
+            << "ms"
+            << "\n";
+  // One folder per scene, named by the file's stem; scenes with the same stem (x1/scene.pcd,
+  // x2/scene.pcd) get their extension, then their folder's name, then their whole path, so no
+  // scene's results overwrite another's. Checked before any scene is read.
+  std::vector<std::vector<std::string>> candidates;
   for (const auto& input : o.inputs) {
-    const std::string out = (fs::path(o.out) / fs::path(input).stem()).string();
+    const fs::path p = fs::absolute(input).lexically_normal();
+    const std::string stem = p.stem().string();
+    std::string flat = p.relative_path().generic_string();
+    std::replace(flat.begin(), flat.end(), '/', '_');
+    candidates.push_back({stem, stem + "_" + p.extension().string().substr(p.has_extension()),
+                          p.parent_path().filename().string() + "_" + stem, flat});
+  }
+  std::vector<std::string> keys;
+  for (const auto& input : o.inputs) {
+    keys.push_back(fs::absolute(input).lexically_normal().string());
+  }
+  const std::vector<std::string> names = injectiveNames(keys, candidates);
+  int failures = 0;
+  for (std::size_t k = 0; k < o.inputs.size(); ++k) {
+    const std::string& input = o.inputs[k];
+    const std::string out = (fs::path(o.out) / names[k]).string();
     try {
       const SegmentRow r = segmentOne(o, input, out, false);
       std::ostringstream size;
@@ -170,17 +175,20 @@ const RegisterCommand kRegister("segment", [](CLI::App& parent) {
   cmd->add_option("--units", o->units, "Units of the file: m or mm")->capture_default_str();
   cmd->add_option("--camera-pose", o->camera_pose,
                   "base_from_camera as a 4x4 row-major matrix (text or JSON file); without it the "
-                  "scene is levelled by the table plane");
+                  "scene is levelled by the table plane")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--camera-xyz-rpy", o->camera_xyz_rpy,
                   "base_from_camera as x,y,z (m),roll,pitch,yaw (deg; fixed X-Y-Z axes, as URDF)")
       ->expected(6)
       ->delimiter(',')
       ->excludes("--camera-pose");
-  cmd->add_option("--object", o->object, "Object of interest by index (0 = largest)");
+  cmd->add_option("--object", o->object, "Object of interest by index (0 = largest)")
+      ->check(wholeNumberIn(0, kMaxObjectIndex, "an object index, 0 = the largest"));
   cmd->add_option("--seed-point", o->seed_point,
                   "Object of interest nearest to this base-frame point 'x,y,z' (m)");
   cmd->add_option("--max-depth", o->max_depth,
                   "Ignore points farther than this from the camera (m); 0 = no limit")
+      ->check(numberIn(0, 100, "a depth in metres, 0 = no limit"))
       ->capture_default_str();
   cmd->add_flag("--no-crop", o->no_crop, "Do not crop to the table's convex hull");
   cmd->callback([o] { runSegment(*o); });

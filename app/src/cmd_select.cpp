@@ -11,11 +11,13 @@
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/grasp_pool_io.h"
 #include "palpate/core/saliency.h"
 #include "palpate/core/selection.h"
+#include "palpate/core/pipeline.h"
 #include "palpate/core/tactile_poses.h"
 #include "palpate/core/version.h"
 
@@ -27,76 +29,6 @@ using nlohmann::json;
 
 constexpr double kRadToDeg = 57.29577951308232;
 
-json readJsonFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open the " + what + " file '" + path + "'");
-  try {
-    json j;
-    in >> j;
-    return j;
-  } catch (const json::exception& e) {
-    throw Error(what + " file '" + path + "' is not valid JSON: " + e.what());
-  }
-}
-
-Pose frameFromJson(const json& j, const std::string& at) {
-  auto vec = [&](const char* key, std::size_t n) {
-    if (!j.contains(key) || !j[key].is_array() || j[key].size() != n) {
-      throw Error(at + ": needs '" + key + "' as " + std::to_string(n) + " numbers");
-    }
-    Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!j[key][i].is_number()) throw Error(at + ": '" + key + "' must hold numbers");
-      v[static_cast<Eigen::Index>(i)] = j[key][i].get<double>();
-    }
-    if (!v.allFinite()) throw Error(at + ": '" + key + "' must be finite");
-    return v;
-  };
-  const Eigen::VectorXd p = vec("position", 3);
-  const Eigen::VectorXd q = vec("quaternion_wxyz", 4);
-  if (q.norm() < 1e-9) throw Error(at + ": 'quaternion_wxyz' has zero norm");
-  Pose pose = Pose::Identity();
-  pose.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  pose.translation() = p.head<3>();
-  return pose;
-}
-
-int idFromJson(const json& j, const std::string& at) {
-  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_integer()) {
-    throw Error(at + ": every entry needs an integer 'id'");
-  }
-  return j["id"].get<int>();
-}
-
-
-// tactile_poses.json (DESIGN): a list of {id, origin, position, quaternion_wxyz, radius}; also
-// accepted inside {"tactile_poses": [...]}.
-std::vector<TactilePose> readTactilePoses(const std::string& path) {
-  json j = readJsonFile(path, "tactile poses");
-  if (j.is_object() && j.contains("tactile_poses")) j = j["tactile_poses"];
-  if (!j.is_array()) {
-    throw Error("tactile poses file '" + path +
-                "' is not a list of poses; write it with "
-                "'palpate saliency'");
-  }
-  std::vector<TactilePose> poses;
-  for (const json& e : j) {
-    TactilePose t;
-    t.id = idFromJson(e, "tactile poses file '" + path + "'");
-    const std::string at = "tactile poses file '" + path + "' pose " + std::to_string(t.id);
-    t.frame = frameFromJson(e, at);
-    if (!e.contains("radius") || !e["radius"].is_number()) {
-      throw Error(at + ": needs 'radius' (m)");
-    }
-    t.radius = e["radius"].get<double>();
-    if (e.contains("origin") && e["origin"].is_string()) {
-      t.origin = e["origin"] == "region" ? TactileOrigin::kRegion : TactileOrigin::kSupervoxel;
-    }
-    poses.push_back(t);
-  }
-  return poses;
-}
-
 // --- Command -------------------------------------------------------------------------------------
 
 struct SelectOptions {
@@ -104,9 +36,7 @@ struct SelectOptions {
   std::string pool;
   std::string tactile_poses;
   std::string out;
-  int per_pose = 3;
-  double radius = 0.0;
-  std::string ranking = "phi";
+  MethodParams method;  // the selection section is this command's
   std::string units = "m";
   bool include_unreachable = false;
 };
@@ -117,15 +47,25 @@ void runSelect(const SelectOptions& o) {
                 "--tactile-poses tactile_poses.json from 'palpate saliency'");
   }
   const GraspPool pool = loadGraspPool(o.pool);
-  std::vector<TactilePose> poses;
+  MethodParams method = o.method;
+  method.selection.reachable_only = !o.include_unreachable;
+  PipelineOptions run;
+  run.given_pool = &pool;
+  std::vector<TactilePose> given;
+  CloudPtr cloud;
   if (!o.tactile_poses.empty()) {
-    poses = readTactilePoses(o.tactile_poses);
+    given = loadTactilePoses(o.tactile_poses);
+    run.tactile_poses = &given;
+    cloud = std::make_shared<Cloud>();  // the stages that need a cloud do not run
   } else {
     LoadOptions load;
     load.units = unitsFromString(o.units);
-    const LoadedCloud loaded = loadCloud(o.object, load);
-    const SaliencyMap map = computeSaliency(*loaded.cloud);
-    poses = tactilePoses(*loaded.cloud, map);
+    cloud = loadCloud(o.object, load).cloud;
+  }
+  const PipelineResult result = runTactilePipeline(cloud, method, run);
+  const std::vector<TactilePose>& poses = result.tactile_poses;
+  if (result.saliency) {
+    const SaliencyMap& map = *result.saliency;
     std::cout << "select: saliency on " << fs::path(o.object).filename().string() << ": "
               << map.regions.regions.size() << " regions, " << map.supervoxels.supervoxels.size()
               << " supervoxels, " << poses.size() << " tactile poses (" << std::fixed
@@ -135,20 +75,15 @@ void runSelect(const SelectOptions& o) {
                   "that it is one object's cloud in metres (palpate saliency shows the map)");
     }
   }
-  SelectionParams params;
-  params.per_pose = o.per_pose;
-  params.radius_override = o.radius;
-  params.reachable_only = !o.include_unreachable;
-  params.ranking = orientationRankingFromString(o.ranking);
-  const Selection s = selectTactileGrasps(poses, pool, params);
+  const SelectionParams& params = method.selection;
+  if (!result.selection) checkSelectionInputs(poses, pool, params);  // throws what is missing
+  const Selection& s = *result.selection;
 
   std::size_t without = 0;
   for (const PoseSelection& p : s.poses) without += p.chosen_ids.empty();
-  const json result = selectionJson(
-      s, pool, params,
-      {{"object", o.object}, {"pool", o.pool}, {"tactile_poses", o.tactile_poses}});
   ensureDirectory(o.out);
-  writeJson((fs::path(o.out) / "selection.json").string(), result);
+  saveSelection((fs::path(o.out) / "selection.json").string(), s, pool, params,
+                {{"object", o.object}, {"pool", o.pool}, {"tactile_poses", o.tactile_poses}});
 
   double mean_phi = 0.0;
   std::size_t votes = 0;
@@ -158,7 +93,9 @@ void runSelect(const SelectOptions& o) {
       ++votes;
     }
   std::cout << "select: " << poses.size() << " tactile poses, " << pool.grasps.size()
-            << " pool grasps -> n_a = " << s.n_a() << " (" << without
+            << " pool grasps -> n_a = " << s.n_a();
+  if (params.max_grasps > 0) std::cout << " (" << s.n_a_before_cap << " before --max-grasps)";
+  std::cout << " (" << without
             << " pose(s) without a grasp in reach";
   if (votes) {
     std::cout << ", mean phi " << std::fixed << std::setprecision(1) << mean_phi / votes * kRadToDeg
@@ -185,13 +122,9 @@ const RegisterCommand kRegister("select", [](CLI::App& parent) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->add_option("--units", o->units, "Units of the object cloud: m or mm")->capture_default_str();
-  cmd->add_option("--per-pose", o->per_pose, "n: grasps kept per tactile pose")
-      ->capture_default_str();
-  cmd->add_option("--radius", o->radius,
-                  "Match radius for every pose (m); 0 = each pose's own radius")
-      ->capture_default_str();
-  cmd->add_option("--ranking", o->ranking, "phi (paper), geodesic or jaw_symmetric")
-      ->capture_default_str();
+  for (const char* flag : {"--per-pose", "--radius", "--ranking", "--max-grasps"}) {
+    addMethodFlag(cmd, o->method, flag);
+  }
   cmd->add_flag("--include-unreachable", o->include_unreachable,
                 "Also select grasps the arm cannot reach");
   cmd->callback([o] { runSelect(*o); });

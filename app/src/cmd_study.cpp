@@ -1,18 +1,20 @@
-// palpate study new|run|resume|status|export|report|skip|redo-capture STUDY.yaml: the paper's
-// protocol (IV) over a crash-safe session store (palpate_study).
+// palpate study new|run|resume|status|export|report|skip|redo-capture|import-probes STUDY.yaml:
+// the paper's protocol (IV) over a crash-safe session store (palpate_study).
 
 #include <csignal>
 #include <filesystem>
-#include <iomanip>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "method_flags.h"
 #include "palpate/core/error.h"
 #include "palpate/study/backend_registry.h"
 #include "palpate/study/export.h"
+#include "palpate/study/external/external_backend.h"
 #include "palpate/study/protocol.h"
 #include "palpate/study/scripted_participant.h"
 #include "palpate/study/session_store.h"
@@ -46,6 +48,8 @@ struct StudyOptions {
   int trial = 0;
   std::string reason;
   std::string command_line;
+  std::string trial_ref;   // import-probes: the trial id ("5" or "T5", as plan.json says)
+  std::string probes_dir;  // import-probes: the runner's folder of probe files
 };
 
 std::string storeDir(const StudyOptions& o) {
@@ -89,7 +93,8 @@ void runOrResume(const StudyOptions& o, bool resume) {
       if (p.kind == "human" && (o.only.empty() || o.only == p.id)) {
         throw Error("participant " + p.id +
                     " is human: humans pick in the GUI. For a headless run pass --participant "
-                    "scripted:policy or scripted:PICK_FILE (recorded as scripted)");
+                    "scripted:policy, scripted:oracle (simulator) or scripted:PICK_FILE "
+                    "(recorded as scripted)");
       }
     }
   }
@@ -105,9 +110,10 @@ void runOrResume(const StudyOptions& o, bool resume) {
   ProtocolEngine engine(store, *backend, {commandLine(resume ? "resume" : "run", o)});
 
   auto subjectFor = [&](const ParticipantRow& p) -> std::unique_ptr<Subject> {
-    if (!o.participant.empty()) return makeScriptedSubject(o.participant, p.code);
+    const ScriptedContext context{&store, backend.get()};
+    if (!o.participant.empty()) return makeScriptedSubject(o.participant, p.code, context);
     if (p.kind == "scripted") {
-      return makeScriptedSubject("scripted:" + p.script, p.code);
+      return makeScriptedSubject("scripted:" + p.script, p.code, context);
     }
     throw Error("participant " + p.code +
                 " is human: humans pick in the GUI. For a headless "
@@ -193,20 +199,27 @@ void runStatus(const StudyOptions& o) {
     pj["in_progress"] = active;
     participants.push_back(pj);
   }
-  const auto sessions = store.query("SELECT COUNT(*) FROM sessions").rows.at(0).at(0);
   nlohmann::json j = {{"store", dir},
                       {"schema_version", store.schemaVersion()},
                       {"trials", total},
                       {"finished", finished},
-                      {"sessions", std::get<std::int64_t>(sessions)},
+                      {"sessions", store.sessionCount()},
                       {"participants", participants},
                       {"integrity", store.integrityCheck()}};
+  // Checksums of the clouds and probes: a damaged record is reported, not read silently.
+  const std::vector<std::string> damaged = store.verifyRecords();
+  j["damaged_records"] = damaged;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
-    return;
+  } else {
+    std::cout << finished << " of " << total << " trials finished"
+              << (current.empty() ? "" : "; in progress: " + current) << " (" << dir << ")\n";
   }
-  std::cout << finished << " of " << total << " trials finished"
-            << (current.empty() ? "" : "; in progress: " + current) << " (" << dir << ")\n";
+  if (!damaged.empty()) {
+    for (const auto& d : damaged) std::cerr << "palpate: " << d << "\n";
+    throw Error(std::to_string(damaged.size()) + " damaged record(s) in the study store '" + dir +
+                "' (listed above)");
+  }
 }
 
 void runExport(const StudyOptions& o) {
@@ -263,6 +276,50 @@ void runSkipOrRedo(const StudyOptions& o, bool skip) {
             << t.object << " trial " << o.trial << ": " << o.reason << "\n";
 }
 
+// The external runner's probe files of one trial (docs/external_runner.md): validated as a whole,
+// stored, and the trial's metrics computed, as a resume would.
+void runImportProbes(const StudyOptions& o) {
+  const StudyDefinition def = loadStudyDefinition(o.study);
+  SessionStore store(storeDir(o));
+  checkSameDefinition(store, def);
+  std::string ref = o.trial_ref;
+  if (!ref.empty() && (ref[0] == 'T' || ref[0] == 't')) ref = ref.substr(1);
+  std::int64_t id = 0;
+  try {
+    std::size_t used = 0;
+    id = std::stoll(ref, &used);
+    if (used != ref.size()) throw std::invalid_argument(ref);
+  } catch (const std::exception&) {
+    throw Error("--trial '" + o.trial_ref +
+                "' is not a trial id; give the id plan.json names "
+                "(\"trial\": 5 or \"trial_id\": \"T5\")");
+  }
+  const auto trials = store.trials();
+  const auto it =
+      std::find_if(trials.begin(), trials.end(), [&](const TrialRow& t) { return t.id == id; });
+  if (it == trials.end()) throw Error("no trial " + o.trial_ref + " in '" + store.dir() + "'");
+  if (it->step != TrialStep::kExecute ||
+      (it->status != TrialStatus::kActive && it->status != TrialStatus::kPaused)) {
+    throw Error("trial " + o.trial_ref + " (" + it->participant + ", " + it->object + ", trial " +
+                std::to_string(it->trial_index + 1) + ") is " + toString(it->status) + " at step " +
+                toString(it->step) +
+                ", not waiting for its probes; run the study up to its execution step first");
+  }
+  auto backend = makeTrialBackend("external", def);
+  auto* external = dynamic_cast<ExternalTrialBackend*>(backend.get());
+  PALPATE_CHECK(external, "the 'external' backend is not the external backend");
+  external->importFrom(o.probes_dir);
+  ProtocolEngine engine(
+      store, *backend,
+      {"palpate study import-probes " + o.study + " --trial " + o.trial_ref + " " + o.probes_dir});
+  engine.begin(id, "", "");  // resumes a paused trial; an active one goes on
+  const TrialStep step = engine.advance(id);
+  std::cout << "imported " << store.probes(id).size() << " probe(s) of trial " << id << " ("
+            << it->participant << ", " << it->object << ", trial " << it->trial_index + 1
+            << "); the trial is at step " << toString(step)
+            << "; continue with 'palpate study resume --backend external'\n";
+}
+
 const RegisterCommand kRegister("study", [](CLI::App& parent) {
   auto o = std::make_shared<StudyOptions>();
   CLI::App* cmd = parent.add_subcommand(
@@ -293,8 +350,9 @@ const RegisterCommand kRegister("study", [](CLI::App& parent) {
                     "with the error as the reason (both recorded); 0 = stop at the error")
         ->check(CLI::Range(0, 10));
     run->add_option("--participant", o->participant,
-                    "Play every participant headless: scripted:policy or scripted:PICK_FILE "
-                    "(recorded as scripted, left out of human analyses)");
+                    "Play every participant headless: scripted:policy, scripted:oracle "
+                    "(simulator: probes the whole pool, picks the most informative) or "
+                    "scripted:PICK_FILE (recorded as scripted, left out of human analyses)");
     run->add_option("--only", o->only, "Run only this participant (pseudonymous id)");
     run->callback([o, resume] { runOrResume(*o, resume); });
   }
@@ -324,10 +382,21 @@ const RegisterCommand kRegister("study", [](CLI::App& parent) {
     addStudy(s);
     s->add_option("--participant", o->only, "Participant id")->required();
     s->add_option("--object", o->object, "Object name")->required();
-    s->add_option("--trial", o->trial, "Trial number (1-based)")->required();
+    s->add_option("--trial", o->trial, "Trial number (1-based)")
+        ->required()
+        ->check(wholeNumberIn(1, 1000000, "a trial number, 1-based"));
     s->add_option("--reason", o->reason, "Why (recorded)")->required();
     s->callback([o, skip] { runSkipOrRedo(*o, skip); });
   }
+
+  CLI::App* imp = cmd->add_subcommand(
+      "import-probes", "Import an external runner's probe files for a trial waiting at execution");
+  addStudy(imp);
+  imp->add_option("--trial", o->trial_ref, "Trial id, as plan.json names it (5 or T5)")->required();
+  imp->add_option("probes", o->probes_dir, "Folder of probe files (docs/external_runner.md)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  imp->callback([o] { runImportProbes(*o); });
 });
 
 }  // namespace

@@ -4,13 +4,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
-#include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
 
@@ -101,40 +99,6 @@ const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& blob, const std::
   return nullptr;
 }
 
-Eigen::Vector3d vec3(const nlohmann::json& j, const std::string& file, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) {
-    throw Error(file + ": " + what + " must be a list of 3 numbers");
-  }
-  Eigen::Vector3d v(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-  if (!v.allFinite()) throw Error(file + ": " + what + " is not finite");
-  return v;
-}
-
-Eigen::Quaterniond quatWxyz(const nlohmann::json& j, const std::string& file,
-                            const std::string& what) {
-  if (!j.is_array() || j.size() != 4) {
-    throw Error(file + ": " + what + " must be [w, x, y, z]");
-  }
-  Eigen::Quaterniond q(j[0].get<double>(), j[1].get<double>(), j[2].get<double>(),
-                       j[3].get<double>());
-  const double n = q.norm();
-  if (!std::isfinite(n) || std::fabs(n - 1.0) > 1e-3) {
-    throw Error(file + ": " + what + " has norm " + std::to_string(n) +
-                "; write unit quaternions (w, x, y, z)");
-  }
-  return q.normalized();
-}
-
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read '" + path + "': no such file or no permission");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("'" + path + "' is not valid JSON: " + e.what());
-  }
-}
-
 }  // namespace
 
 bool hasPointProperty(const std::string& path, const std::string& name) {
@@ -171,98 +135,6 @@ std::vector<int> toLabels(const std::vector<double>& values) {
 
 std::vector<float> toFloats(const std::vector<double>& values) {
   return std::vector<float>(values.begin(), values.end());
-}
-
-GraspPool loadPoolJson(const std::string& path) {
-  const nlohmann::json j = readJson(path);
-  if (!j.contains("grasps") || !j["grasps"].is_array()) {
-    throw Error("'" + path + "' has no \"grasps\" list; it is not a pool.json (palpate grasps)");
-  }
-  GraspPool pool;
-  try {
-    for (const auto& g : j["grasps"]) {
-      Grasp grasp;
-      grasp.id = g.at("id").get<int>();
-      const std::string what = "grasp " + std::to_string(grasp.id);
-      grasp.frame = Pose::Identity();
-      grasp.frame.linear() = quatWxyz(g.at("quaternion_wxyz"), path, what).toRotationMatrix();
-      grasp.frame.translation() = vec3(g.at("position"), path, what + " position");
-      grasp.width = g.at("width").get<double>();
-      if (!std::isfinite(grasp.width) || grasp.width < 0.0) {
-        throw Error(path + ": " + what + " has width " + std::to_string(grasp.width) +
-                    "; widths are metres, >= 0");
-      }
-      grasp.scores.score = g.value("score", 0.0);
-      grasp.scores.antipodal = g.value("antipodal", 0.0);
-      grasp.reachable = g.value("reachable", true);
-      grasp.source = GraspSource::kPool;
-      pool.grasps.push_back(grasp);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("'" + path + "': " + e.what() + " (keys: id, position, quaternion_wxyz, width)");
-  }
-  if (j.contains("stats")) {
-    const auto& s = j["stats"];
-    pool.stats.sampled = s.value("sampled", std::size_t{0});
-    pool.stats.feasible = s.value("feasible", std::size_t{0});
-    pool.stats.kept = s.value("kept", pool.grasps.size());
-    pool.stats.time_ms = s.value("time_ms", 0.0);
-  }
-  return pool;
-}
-
-std::vector<TactilePose> loadTactilePosesJson(const std::string& path) {
-  const nlohmann::json j = readJson(path);
-  const nlohmann::json& list = j.is_object() && j.contains("poses") ? j["poses"] : j;
-  if (!list.is_array()) throw Error("'" + path + "' is not a list of tactile poses");
-  std::vector<TactilePose> poses;
-  try {
-    for (const auto& p : list) {
-      TactilePose pose;
-      pose.id = p.at("id").get<int>();
-      const std::string what = "pose " + std::to_string(pose.id);
-      const std::string origin = p.at("origin").get<std::string>();
-      if (origin == "region") {
-        pose.origin = TactileOrigin::kRegion;
-      } else if (origin == "supervoxel") {
-        pose.origin = TactileOrigin::kSupervoxel;
-      } else {
-        throw Error(path + ": " + what + " has origin '" + origin +
-                    "'; use \"region\" or \"supervoxel\"");
-      }
-      pose.frame.linear() = quatWxyz(p.at("quaternion_wxyz"), path, what).toRotationMatrix();
-      pose.frame.translation() = vec3(p.at("position"), path, what + " position");
-      pose.radius = p.value("radius", 0.01);
-      poses.push_back(pose);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("'" + path + "': " + e.what() + " (keys: id, origin, position, quaternion_wxyz)");
-  }
-  return poses;
-}
-
-std::vector<int> loadSelectionIds(const std::string& path) {
-  const nlohmann::json j = readJson(path);
-  if (!j.contains("grasp_ids") || !j["grasp_ids"].is_array()) {
-    throw Error("'" + path + "' has no \"grasp_ids\" list; it is not a selection.json");
-  }
-  return j["grasp_ids"].get<std::vector<int>>();
-}
-
-std::vector<int> parseIdList(const std::string& text, const std::string& what) {
-  std::vector<int> ids;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      ids.push_back(std::stoi(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw Error(what + ": '" + item + "' is not a grasp id; write ids as 3,7,12");
-    }
-  }
-  return ids;
 }
 
 }  // namespace palpate::app

@@ -1,10 +1,8 @@
 #pragma once
 
-// Files the GUI and `palpate render` read that other issues' commands write: per-point layers in
-// PLY/PCD properties (`palpate saliency` writes regions.ply, supervoxels.ply, saliency.ply with
-// per-vertex `label` / `saliency`), pool.json (`palpate grasps`), tactile_poses.json and
-// selection.json (DESIGN.md "Command-line outputs"). Readers for those formats will come with
-// issues 3, 4 and 6; these are the GUI's own until then (see the report for the wiring).
+// Per-point layers the GUI and `palpate render` read from PLY/PCD properties (`palpate saliency`
+// writes regions.ply, supervoxels.ply, saliency.ply with per-vertex `label` / `saliency`). The
+// pool, tactile poses, selection and grasp-id lists are read by core (palpate/core/file_formats.h).
 
 #include <optional>
 #include <string>
@@ -22,18 +20,5 @@ bool hasPointProperty(const std::string& path, const std::string& name);
 
 std::vector<int> toLabels(const std::vector<double>& values);
 std::vector<float> toFloats(const std::vector<double>& values);
-
-// pool.json: {"grasps": [{"id", "position", "quaternion_wxyz", "width", "score", "antipodal",
-// "reachable"}, ...], "stats": {...}}. Throws palpate::Error naming the file, the grasp and the
-// key.
-GraspPool loadPoolJson(const std::string& path);
-// tactile_poses.json: [{"id", "origin": "region" | "supervoxel", "position", "quaternion_wxyz",
-// "radius"}, ...] (a bare list, or under the key "poses").
-std::vector<TactilePose> loadTactilePosesJson(const std::string& path);
-// selection.json: {"n_a", "grasp_ids": [...]}.
-std::vector<int> loadSelectionIds(const std::string& path);
-
-// "3,7,12" -> {3, 7, 12}; throws palpate::Error naming `what`.
-std::vector<int> parseIdList(const std::string& text, const std::string& what);
 
 }  // namespace palpate::app

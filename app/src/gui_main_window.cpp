@@ -18,6 +18,7 @@
 #include "gui_inputs.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/tactile_poses.h"
 #include "palpate/widgets/cloud_view.h"
 #include "palpate/widgets/comparison_panel.h"
@@ -29,6 +30,7 @@
 #include "palpate/widgets/subject_panel.h"
 #include "palpate/widgets/subject_selection.h"
 #include "palpate/widgets/supervoxel_inspector.h"
+#include "resources.h"
 
 namespace palpate::app {
 
@@ -36,11 +38,6 @@ using widgets::ColorLayer;
 using widgets::Overlay;
 
 namespace {
-#ifdef PALPATE_DEFAULT_SAMPLES
-const char* kSamples = PALPATE_DEFAULT_SAMPLES;
-#else
-const char* kSamples = "resources/samples";
-#endif
 // Fig. 6 shows a football; the bundled YCB mini soccer ball is the same kind of object.
 const char* kDefaultObject = "objects/ycb/053_mini_soccer_ball.ply";
 
@@ -118,6 +115,8 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
           [this](const widgets::CameraPose& camera) {
             if (subject_mode_) selection_->recordViewChange(camera);
           });
+  connect(subject_panel_, &widgets::SubjectPanel::poolOpacityChanged, view_,
+          &widgets::CloudView::setPoolOpacity);
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::recordEvent);
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::onSubjectEvent);
   connect(selection_, &widgets::SubjectSelection::refused, this,
@@ -202,7 +201,7 @@ void MainWindow::start() {
   setSubjectMode(options_.mode == "subject");
   if (!options_.script_picks.empty()) {
     try {
-      for (int id : parseIdList(options_.script_picks, "--script-picks")) {
+      for (int id : parseGraspIdList(options_.script_picks, "--script-picks")) {
         const int row = model_->rowOfId(id);
         if (row < 0)
           throw Error("--script-picks: grasp id " + std::to_string(id) + " is not in the pool");
@@ -218,7 +217,7 @@ void MainWindow::loadInputs() {
   namespace fs = std::filesystem;
   try {
     std::string cloud_path = options_.cloud;
-    if (cloud_path.empty()) cloud_path = (fs::path(kSamples) / kDefaultObject).string();
+    if (cloud_path.empty()) cloud_path = (fs::path(samplesDir()) / kDefaultObject).string();
     const LoadedCloud loaded = loadCloud(cloud_path);
     widgets::PointLayers layers;
     // One property of one file, checked against the cloud; absent files or properties are skipped.
@@ -249,12 +248,12 @@ void MainWindow::loadInputs() {
 
     GraspPool pool;
     if (!options_.pool.empty()) {
-      pool = loadPoolJson(options_.pool);
+      pool = loadGraspPool(options_.pool);
     } else if (options_.synthetic_pool > 0) {
       pool = widgets::syntheticGlyphPool(*loaded.cloud, options_.synthetic_pool, 1);
     }
     model_->setGrasps(pool.grasps);
-    if (!options_.poses.empty()) view_->setTactilePoses(loadTactilePosesJson(options_.poses));
+    if (!options_.poses.empty()) view_->setTactilePoses(loadTactilePoses(options_.poses));
     std::vector<int> algorithm;
     if (!options_.selection.empty()) algorithm = loadSelectionIds(options_.selection);
     model_->setAlgorithmPickIds(algorithm);
@@ -287,7 +286,7 @@ void MainWindow::loadInputs() {
 void MainWindow::startPractice() {
   try {
     const LoadedCloud loaded =
-        loadCloud((std::filesystem::path(kSamples) / kDefaultObject).string());
+        loadCloud((std::filesystem::path(samplesDir()) / kDefaultObject).string());
     scene_trial_ = 0;  // no trial: the subject's actions go nowhere
     practice_ = true;
     view_->setCloud(loaded.cloud);
@@ -341,7 +340,7 @@ void MainWindow::setSubjectMode(bool subject) {
 
 void MainWindow::recordEvent(const widgets::SubjectEvent& e) {
   if (restoring_) return;  // committed picks replayed into the model are not new events
-  QString text = QString("%1").arg(widgets::toString(e.kind));
+  QString text = QString("%1").arg(study::toString(e.kind));
   if (e.grasp_id >= 0)
     text += QString(" grasp %1 -> %2").arg(e.grasp_id).arg(e.picked ? "picked" : "unpicked");
   text += QString("  [%1 picked]").arg(e.picks.size());
@@ -351,7 +350,7 @@ void MainWindow::recordEvent(const widgets::SubjectEvent& e) {
   if (events_out_.is_open()) {
     using namespace std::chrono;
     nlohmann::json j = {
-        {"kind", widgets::toString(e.kind)},
+        {"kind", study::toString(e.kind)},
         {"grasp_id", e.grasp_id},
         {"picked", e.picked},
         {"picks", e.picks},

@@ -24,17 +24,13 @@
 #include "palpate/widgets/study_results.h"
 #include "palpate/widgets/subject_selection.h"
 #include "palpate/widgets/supervoxel_inspector.h"
+#include "resources.h"
 
 namespace palpate::app {
 
 namespace fs = std::filesystem;
 
 namespace {
-#ifdef PALPATE_DEFAULT_STUDY
-const char* kDefaultStudy = PALPATE_DEFAULT_STUDY;
-#else
-const char* kDefaultStudy = "resources/studies/sample_study.yaml";
-#endif
 
 // Not beside the study file: the bundled sample lives in the source tree.
 std::string defaultStoreDir(const std::string& study_file) {
@@ -47,7 +43,7 @@ std::string defaultStoreDir(const std::string& study_file) {
 
 void MainWindow::openStudy() {
   try {
-    const std::string file = options_.study.empty() ? kDefaultStudy : options_.study;
+    const std::string file = options_.study.empty() ? defaultStudyPath() : options_.study;
     const study::StudyDefinition def = study::loadStudyDefinition(file);
     const std::string dir = options_.store.empty() ? defaultStoreDir(file) : options_.store;
     if (!study::SessionStore::exists(dir)) {
@@ -100,15 +96,19 @@ void MainWindow::openStudy() {
     }
     statusBar()->showMessage(status);
     statusBar()->setToolTip(status);
-    // Start on the first trial still to do.
+    // Start on the first trial still to do; in a finished study on its last done trial (its
+    // probes in the operator panel).
+    std::int64_t start = 0, last_done = 0;
     for (const auto& t : study_->trials()) {
+      if (t.status == study::TrialStatus::kDone) last_done = t.id;
       if (t.status != study::TrialStatus::kDone && t.status != study::TrialStatus::kSkipped) {
-        operator_panel_->selectTrial(t.id);
+        start = t.id;
         break;
       }
     }
+    if (start || last_done) operator_panel_->selectTrial(start ? start : last_done);
     refreshResults();
-    if (options_.auto_run && operator_panel_->currentTrial()) {
+    if (options_.auto_run && start) {  // a trial still to do
       auto_running_ = true;
       const bool subject = options_.mode == "subject";
       auto done = [this, subject] {

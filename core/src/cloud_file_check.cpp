@@ -36,9 +36,38 @@ std::string describeStart(const std::string& head) {
   for (const auto& k : kKnown) {
     if (head.compare(0, std::strlen(k.magic), k.magic) == 0) return k.name;
   }
-  std::string shown;
-  for (char c : head.substr(0, 16)) shown += (c >= 32 && c < 127) ? c : '.';
-  return "content starting with \"" + shown + "\"";
+  // Never the bytes themselves: a path to any file (a system file, a key) must not print it.
+  const bool text = std::all_of(head.begin(), head.end(), [](char c) {
+    return (c >= 32 && c < 127) || c == '\n' || c == '\r' || c == '\t';
+  });
+  return text ? "text in no format Palpate reads" : "binary data in no format Palpate reads";
+}
+
+// A token of an ascii PCD data row: a number as PCL writes them (also nan, inf).
+bool isNumber(const std::string& token) {
+  if (token.empty()) return false;
+  char* end = nullptr;
+  std::strtod(token.c_str(), &end);
+  return end == token.c_str() + token.size();
+}
+
+// std::getline with a cap: a "line" of a binary or sparse file can be gigabytes long (a header
+// claiming 100 million points over a 500 GB file of holes). Reads at most `max` characters.
+bool boundedLine(std::istream& in, std::string& line, std::size_t max) {
+  line.clear();
+  std::istream::sentry ok(in, true);
+  if (!ok) return false;
+  std::streambuf* buf = in.rdbuf();
+  for (int c; line.size() < max;) {
+    c = buf->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    line += static_cast<char>(c);
+  }
+  return true;
 }
 
 std::vector<std::string> split(const std::string& line) {
@@ -71,7 +100,7 @@ void checkNothingReadsAsHeaderAfterData(const std::string& path, std::ifstream& 
                                           "VIEWPOINT", "POINTS", "DATA"};
   std::string line;
   std::size_t scanned = 0, line_no = data_line;
-  while (scanned < kMaxHeaderBytes && std::getline(in, line)) {
+  while (scanned < kMaxHeaderBytes && boundedLine(in, line, kMaxHeaderBytes - scanned)) {
     scanned += line.size() + 1;
     ++line_no;
     std::istringstream is(line);
@@ -98,7 +127,7 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
   std::size_t line_no = 0;
   std::string line;
   std::size_t header_bytes = 0;
-  while (std::getline(in, line)) {
+  while (boundedLine(in, line, kMaxHeaderBytes + 1)) {
     header_bytes += line.size() + 1;
     ++line_no;
     if (header_bytes > kMaxHeaderBytes) fail(path, "PCD header has no DATA line (file corrupt?)");
@@ -175,6 +204,7 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
                                             " points (corrupt header?)");
   std::size_t point_bytes = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * counts[i];
+  s.point_bytes = point_bytes;
   const std::uintmax_t data_start = static_cast<std::uintmax_t>(in.tellg());
   checkNothingReadsAsHeaderAfterData(path, in, line_no);
   in.clear();
@@ -201,9 +231,42 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
                      std::to_string(sizes_hdr[0]) + " bytes");
     }
   } else {
-    std::size_t rows = 0;
-    while (std::getline(in, line)) {
-      if (line.find_first_not_of(" \t\r") != std::string::npos) ++rows;
+    // Each row must be the header's values as numbers: PCL's ascii reader turns any other text
+    // into points (50 rows of prose became 5000 "finite points").
+    std::size_t values = 0;
+    for (std::size_t c : counts) values += c;
+    std::size_t rows = 0, row_line = line_no;
+    // A row longer than this is not a row of numbers (a file of holes has no line breaks).
+    constexpr std::size_t kMaxRowBytes = 1 << 20;
+    while (boundedLine(in, line, kMaxRowBytes)) {
+      ++row_line;
+      const std::size_t first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos) continue;
+      if (line[first] == '#') continue;  // a comment, as PCL's reader skips it
+      if (rows < s.points) {
+        const auto tok = split(line);
+        const auto bad = std::find_if_not(tok.begin(), tok.end(), isNumber);
+        if (tok.size() < values && bad == tok.end() && in.eof()) {
+          // The file ends inside this row (no line break after it): a cut-off file.
+          fail(path, "truncated: ascii data row " + std::to_string(rows + 1) + " (line " +
+                         std::to_string(row_line) + ", the file's last) holds " +
+                         std::to_string(tok.size()) + " of " + std::to_string(values) +
+                         " values, and POINTS says " + std::to_string(s.points) + " rows");
+        }
+        if (tok.size() != values || bad != tok.end()) {
+          std::string shown;
+          for (char c : (bad != tok.end() ? *bad : line).substr(0, 24)) {
+            shown += (c >= 32 && c < 127) ? c : '.';
+          }
+          fail(path, "ascii data row " + std::to_string(rows + 1) + " (line " +
+                         std::to_string(row_line) + ") is not " + std::to_string(values) +
+                         " numbers, one per FIELDS value (" + std::to_string(tok.size()) +
+                         " values; '" + shown +
+                         "' ...); the data is not this header's: "
+                         "re-export the cloud");
+        }
+      }
+      ++rows;
     }
     if (rows < s.points) {
       fail(path, "truncated: " + std::to_string(rows) + " data rows, POINTS says " +
@@ -233,7 +296,7 @@ FileSummary checkPly(const std::string& path, std::ifstream& in, std::uintmax_t 
   std::string line, element;
   std::size_t vertex_bytes = 0, face_min_bytes = 0, header_bytes = 0;
   bool ended = false;
-  while (std::getline(in, line)) {
+  while (boundedLine(in, line, kMaxHeaderBytes + 1)) {
     header_bytes += line.size() + 1;
     if (header_bytes > kMaxHeaderBytes) fail(path, "PLY header has no end_header line");
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -285,6 +348,7 @@ FileSummary checkPly(const std::string& path, std::ifstream& in, std::uintmax_t 
   if (s.points > kMaxPoints || s.faces > kMaxPoints) {
     fail(path, "PLY declares an implausible number of vertices or faces (corrupt header?)");
   }
+  s.point_bytes = vertex_bytes;
   if (s.encoding != "ascii") {
     const std::uintmax_t data_start = static_cast<std::uintmax_t>(in.tellg());
     const std::uintmax_t available = file_size - std::min(file_size, data_start);

@@ -14,11 +14,12 @@ enum class FileKind { kPcd, kPly, kObj };
 
 struct FileSummary {
   FileKind kind = FileKind::kPcd;
-  std::string encoding;              // "ascii", "binary", "binary_compressed", "binary_little_endian"...
-  std::vector<std::string> fields;   // point fields (PCD FIELDS, PLY vertex properties)
-  std::size_t points = 0;            // declared number of points / vertices
-  std::size_t faces = 0;             // PLY faces / OBJ faces
-  std::size_t width = 0, height = 0; // PCD organization
+  std::string encoding;  // "ascii", "binary", "binary_compressed", "binary_little_endian"...
+  std::vector<std::string> fields;    // point fields (PCD FIELDS, PLY vertex properties)
+  std::size_t points = 0;             // declared number of points / vertices
+  std::size_t faces = 0;              // PLY faces / OBJ faces
+  std::size_t width = 0, height = 0;  // PCD organization
+  std::size_t point_bytes = 0;        // bytes of one point's (vertex's) fields in the file
 };
 
 // Sniffs the content (not only the extension) and validates header, declared sizes and file length.

@@ -17,13 +17,15 @@
 
 #include "cloud_file_check.h"
 #include "palpate/core/error.h"
+#include "palpate/core/system_limits.h"
 
 namespace fs = std::filesystem;
 
 namespace palpate {
 namespace {
 
-// PCL prints warnings for every field a point type has and a file lacks; we report faults ourselves.
+// PCL prints warnings for every field a point type has and a file lacks; we report faults
+// ourselves.
 class QuietPcl {
  public:
   QuietPcl() : saved_(pcl::console::getVerbosityLevel()) {
@@ -72,10 +74,39 @@ void checkExtent(const std::string& path, const Cloud& cloud, const LoadOptions&
   if (extent > options.max_extent) {
     std::ostringstream os;
     os.precision(4);
-    os << "the cloud spans " << extent << " m, more than the " << options.max_extent
-       << " m a tabletop scene can; the file is probably in millimetres: pass --units mm "
-          "(LoadOptions::units = Units::kMillimetres)";
+    os << "the cloud spans " << extent << " m";
+    if (options.units == Units::kMillimetres) os << " (read as millimetres, --units mm)";
+    os << ", more than the " << options.max_extent << " m a tabletop scene can; ";
+    // Millimetres explain the size only when metres would be too large and millimetres would fit.
+    if (options.units == Units::kMetres && extent * 1e-3 <= options.max_extent) {
+      os << "the file is probably in millimetres: pass --units mm "
+            "(LoadOptions::units = Units::kMillimetres)";
+    } else {
+      os << "its points reach from (" << lo.x() << ", " << lo.y() << ", " << lo.z() << ") to ("
+         << hi.x() << ", " << hi.y() << ", " << hi.z()
+         << ") m, so it holds stray points far from the scene (or is in other units): crop them "
+            "out (a crop box, a depth limit) or check how the file was written";
+    }
     fail(path, os.str());
+  }
+}
+
+// Refuses a file whose declared points would not fit in memory, before a parser allocates them
+// (a header can claim 200 million points over a sparse file of holes).
+void checkMemory(const std::string& path, const detail::FileSummary& summary,
+                 const LoadOptions& options) {
+  const std::uint64_t budget =
+      options.memory_budget_bytes > 0 ? options.memory_budget_bytes : availableMemoryBytes() / 2;
+  if (budget == 0) return;  // the machine did not say
+  // The parser's copy of the file's points, and the cloud converted from it, with one more copy
+  // for the first processing step.
+  const std::uint64_t need =
+      static_cast<std::uint64_t>(summary.points) * (summary.point_bytes + 2 * sizeof(PointT));
+  if (need > budget) {
+    fail(path, "its " + std::to_string(summary.points) + " points need about " + bytesText(need) +
+                   " of memory to load, more than the " + bytesText(budget) +
+                   " this command may use (half of what the machine has available); "
+                   "downsample the cloud (a voxel grid), crop it, or free memory");
   }
 }
 
@@ -127,15 +158,29 @@ Mesh meshFromPcl(const std::string& path, const pcl::PolygonMesh& pm) {
   return mesh;
 }
 
+// Runs one of PCL's parsers: besides its return code, a parser may throw on malformed text (its
+// OBJ reader indexes an 'mtllib' line's words with vector::at: std::out_of_range, found by
+// fuzz_cloud_io), which becomes the file's error. Out of memory stays itself (main's message).
+template <typename Parse>
+int parseWithPcl(const std::string& path, Parse parse) {
+  try {
+    return parse();
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(path, std::string("the parser rejected its data (") + e.what() + ")");
+  }
+}
+
 Mesh readMesh(const std::string& path, const detail::FileSummary& summary) {
   QuietPcl quiet;
   pcl::PolygonMesh pm;
-  int rc = -1;
-  if (summary.kind == detail::FileKind::kObj) {
-    rc = pcl::io::loadOBJFile(path, pm);
-  } else {
-    rc = pcl::io::loadPLYFile(path, pm);
-  }
+  const int rc = parseWithPcl(path, [&] {
+    return summary.kind == detail::FileKind::kObj ? pcl::io::loadOBJFile(path, pm)
+                                                  : pcl::io::loadPLYFile(path, pm);
+  });
   if (rc < 0) fail(path, "the mesh parser rejected it (malformed data)");
   return meshFromPcl(path, pm);
 }
@@ -155,6 +200,7 @@ std::size_t countFinite(const Cloud& cloud) {
 
 Mesh loadMesh(const std::string& path, const LoadOptions& options) {
   const auto summary = detail::checkCloudFile(path);
+  checkMemory(path, summary, options);
   if (summary.kind == detail::FileKind::kPcd) fail(path, "a PCD file holds points, not a mesh");
   if (summary.faces == 0) fail(path, "the file has no faces: it is a point cloud, not a mesh");
   if (!detail::hasField(summary, "x") || !detail::hasField(summary, "y") ||
@@ -238,6 +284,7 @@ CloudPtr sampleMesh(const Mesh& mesh, const MeshSampling& params) {
 
 LoadedCloud loadCloud(const std::string& path, const LoadOptions& options) {
   const auto summary = detail::checkCloudFile(path);
+  if (summary.faces == 0) checkMemory(path, summary, options);
   LoadedCloud out;
   const float factor = options.units == Units::kMillimetres ? 0.001f : 1.0f;
 
@@ -258,16 +305,11 @@ LoadedCloud loadCloud(const std::string& path, const LoadOptions& options) {
     }
     QuietPcl quiet;
     pcl::PCLPointCloud2 blob;
-    int rc = -1;
-    if (summary.kind == detail::FileKind::kPcd) {
-      pcl::PCDReader reader;
-      rc = reader.read(path, blob);
-      out.format = "pcd " + summary.encoding;
-    } else {
-      pcl::PLYReader reader;
-      rc = reader.read(path, blob);
-      out.format = "ply " + summary.encoding;
-    }
+    const int rc = parseWithPcl(path, [&] {
+      if (summary.kind == detail::FileKind::kPcd) return pcl::PCDReader().read(path, blob);
+      return pcl::PLYReader().read(path, blob);
+    });
+    out.format = (summary.kind == detail::FileKind::kPcd ? "pcd " : "ply ") + summary.encoding;
     if (rc < 0) fail(path, "the parser rejected its data (corrupt or truncated file)");
     if (blob.width * blob.height != summary.points) {
       fail(path, "read " + std::to_string(blob.width * blob.height) + " points, the header says " +

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "palpate/core/error.h"
+#include "voxel_key.h"
 
 namespace palpate::detail {
 namespace {
@@ -25,9 +26,8 @@ bool finiteNormal(const PointT& p) {
 }
 
 std::uint64_t voxelKey(long ix, long iy, long iz) {
-  constexpr long kOff = 1L << 20;  // +-2^20 cells: +-2 km at 2 mm leaves
-  return (static_cast<std::uint64_t>(ix + kOff) << 42) |
-         (static_cast<std::uint64_t>(iy + kOff) << 21) | static_cast<std::uint64_t>(iz + kOff);
+  constexpr long kOff = detail::kVoxelKeyCells / 2;  // +-2^20 cells: +-2 km at 2 mm leaves
+  return detail::packVoxelKey(ix + kOff, iy + kOff, iz + kOff);
 }
 
 // Normals on the prepared points: k nearest neighbours (PCL NormalEstimationOMP), oriented away
@@ -320,7 +320,9 @@ Candidate evaluateCandidate(const PreparedCloud& cloud, int sample, const Eigen:
   const double W = model.open, t = h.finger_thickness, hz = 0.5 * h.finger_width;
   const double D = h.finger_depth, clr = params.clearance;
   const double s_lo = h.pad_tip_inset + params.min_insertion;  // fingertip depth past the sample
-  const double s_hi = h.pad_tip_inset + h.pad_length;          // sample still on the pad
+  // The sample no deeper than the palm face (the palm check decides); without centring, the
+  // sample stays on the pad (the placement before pad centring).
+  const double s_hi = params.centre_on_pads ? D : h.pad_tip_inset + h.pad_length;
   const int K = params.finger_placements;
   const double dc = K > 1 ? W / (K - 1) : 0.0, c0 = K > 1 ? -0.5 * W : 0.0;
 
@@ -468,6 +470,56 @@ Candidate evaluateCandidate(const PreparedCloud& cloud, int sample, const Eigen:
     }
     s = hi;
     cl = closing(s);
+  }
+
+  // 4b. Centre the material between the jaws on the pads (docs/tactile_model.md "Grasp depth"):
+  // the midpoint of its extent along the approach (over the pads' width, clipped to the fingers'
+  // length) should sit at the pad centre. An object longer than the fingers there keeps the
+  // deepest insertion (the palm or the fingers stop the hand); a shorter one whose material lies
+  // behind the pad centre at that depth backs off until it is centred. The shallower pose passes
+  // every check again (width, palm/body/camera sweep, table); if one fails, the deepest is kept.
+  auto materialOffset = [&](double depth_s) {
+    const double hw = 0.5 * h.pad_width;
+    double lo = kInf, hi = -kInf;
+    for (std::size_t j = 0; j < nb; ++j) {
+      const double r = ws.br[j];
+      if (std::abs(ws.bz[j]) > hw + r || ws.bx[j] + r < depth_s - D || ws.bx[j] - r > depth_s ||
+          std::abs(ws.by[j] - c) >= 0.5 * W) {
+        continue;
+      }
+      lo = std::min(lo, static_cast<double>(ws.bx[j]));
+      hi = std::max(hi, static_cast<double>(ws.bx[j]));
+    }
+    if (lo > hi) return 0.0;
+    lo = std::max(lo, depth_s - D);
+    hi = std::min(hi, depth_s);
+    return 0.5 * (lo + hi) - (depth_s - model.tip);
+  };
+  if (params.centre_on_pads && materialOffset(s) < -1e-4) {
+    double lo_s = s_lo, hi_s = s;
+    if (materialOffset(lo_s) < 0) {
+      hi_s = lo_s;
+    } else {
+      for (int it = 0; it < 14; ++it) {  // (D - s_lo) / 2^14: about 3 um
+        const double mid = 0.5 * (lo_s + hi_s);
+        (materialOffset(mid) < 0 ? hi_s : lo_s) = mid;
+      }
+    }
+    const double s2 = hi_s;
+    const Closing cl2 = closing(s2);
+    const double width2 = cl2.ymax - cl2.ymin;
+    if (cl2.count >= params.min_closing_points && width2 + 2 * clr <= h.max_width &&
+        width2 >= h.min_width) {
+      const double centre2 = 0.5 * (cl2.ymin + cl2.ymax);
+      double lo = s_lo, hi = std::min(s2, boxLimit(centre2));
+      tableFor(centre2, width2 + 2 * clr, lo, hi);
+      if (hi >= s2 - 1e-9 && s2 >= lo) {
+        s = s2;
+        cl = cl2;
+        width = width2;
+        centre = centre2;
+      }
+    }
   }
 
   // 5. Contacts on the pads and their antipodal quality (GPD's friction-cone test about the

@@ -15,6 +15,8 @@
 
 #include "grasp_candidates.h"
 #include "palpate/core/error.h"
+#include "palpate/core/pad_footprint.h"
+#include "parallel_failure.h"
 
 namespace palpate {
 namespace {
@@ -89,6 +91,8 @@ ReachabilityFn reachabilityFromPredicate(std::function<bool(const Pose&)> predic
 
 void PoolParams::validate() const {
   require(samples > 0, "samples", "> 0");
+  require(threads >= 0 && threads <= kMaxPoolThreads, "threads",
+          "in [0, " + std::to_string(kMaxPoolThreads) + "] (0 = OpenMP's default)");
   require(voxel >= 0 && voxel <= 0.05, "voxel", "in [0, 0.05] m (0 = off)");
   require(normal_k >= 3, "normal_k", ">= 3");
   require(frame_radius > 0 && frame_radius <= 0.1, "frame_radius", "in (0, 0.1] m");
@@ -147,20 +151,24 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
     std::vector<detail::Candidate> results(n_cand);
     // Samples x orientations in parallel; each writes its own slot, so the result does not depend
     // on the thread count or the schedule.
+    detail::ParallelFailure failure;
 #pragma omp parallel num_threads(threads)
     {
       detail::Workspace ws;
 #pragma omp for schedule(dynamic, 4)
       for (long b = 0; b < static_cast<long>(batch); ++b) {
-        const int sample = order[done + static_cast<std::size_t>(b)];
-        const Eigen::Matrix3d frame = detail::localFrame(cloud, grid, sample, params, ws);
-        detail::loadSampleFrame(cloud, sample, frame, model, params, ws);
-        for (int o = 0; o < n_orient; ++o) {
-          results[static_cast<std::size_t>(b) * n_orient + o] = detail::evaluateCandidate(
-              cloud, sample, frame, params.angle_min + o * params.angle_step, model, params, ws);
-        }
+        failure.run([&] {
+          const int sample = order[done + static_cast<std::size_t>(b)];
+          const Eigen::Matrix3d frame = detail::localFrame(cloud, grid, sample, params, ws);
+          detail::loadSampleFrame(cloud, sample, frame, model, params, ws);
+          for (int o = 0; o < n_orient; ++o) {
+            results[static_cast<std::size_t>(b) * n_orient + o] = detail::evaluateCandidate(
+                cloud, sample, frame, params.angle_min + o * params.angle_step, model, params, ws);
+          }
+        });
       }
     }
+    failure.rethrow();
     for (std::size_t i = 0; i < n_cand; ++i) {
       const detail::Candidate& c = results[i];
       switch (c.reject) {
@@ -233,17 +241,12 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
         if (!reach_cache.count(c) && queued.emplace(c, true).second) todo.push_back(w);
       }
       std::vector<Reachability> results(todo.size());
-      std::exception_ptr failure;
+      detail::ParallelFailure failure;
 #pragma omp parallel for schedule(dynamic, 2) num_threads(threads)
       for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(todo.size()); ++i) {
-        try {
-          results[i] = reachable(feasible[todo[i]].grasp.frame);
-        } catch (...) {
-#pragma omp critical(palpate_pool_reach_failure)
-          if (!failure) failure = std::current_exception();
-        }
+        failure.run([&] { results[i] = reachable(feasible[todo[i]].grasp.frame); });
       }
-      if (failure) std::rethrow_exception(failure);
+      failure.rethrow();
       for (std::size_t i = 0; i < todo.size(); ++i) {
         reach_cache.emplace(feasible[todo[i]].candidate, results[i]);
       }
@@ -322,6 +325,15 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
     pool.grasps[i].id = static_cast<int>(i);
     pool.grasps[i].source = GraspSource::kPool;
   }
+  // Expected pad coverage on the full input cloud (each grasp writes its own slot).
+  detail::ParallelFailure coverage_failure;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(pool.grasps.size()); ++i) {
+    coverage_failure.run([&] {
+      pool.grasps[i].scores.pad_coverage = padFootprint(object, pool.grasps[i], hand).coverage;
+    });
+  }
+  coverage_failure.rethrow();
   pool.stats.sampled = done * static_cast<std::size_t>(n_orient);
   pool.stats.feasible = geometric;  // collision, width, table and antipodal checks passed
   pool.stats.kept = pool.grasps.size();

@@ -23,7 +23,7 @@ struct GraspFields {
   std::optional<int> id;
   std::optional<Eigen::Vector3d> position, approach, closing, axis;
   std::optional<Eigen::Vector4d> quaternion_wxyz;
-  std::optional<double> width, score, antipodal, approach_angle, config_distance;
+  std::optional<double> width, score, antipodal, approach_angle, config_distance, pad_coverage;
   std::optional<bool> reachable;
   std::optional<std::string> source;
 };
@@ -76,10 +76,13 @@ Grasp buildGrasp(const GraspFields& f, const std::string& where) {
   g.scores.antipodal = f.antipodal.value_or(0.0);
   g.scores.approach_angle = f.approach_angle.value_or(0.0);
   g.scores.config_distance = f.config_distance.value_or(0.0);
+  g.scores.pad_coverage = f.pad_coverage.value_or(0.0);
   need(std::isfinite(g.scores.score) && std::isfinite(g.scores.approach_angle) &&
            std::isfinite(g.scores.config_distance),
        "scores must be finite numbers");
   need(g.scores.antipodal >= 0.0 && g.scores.antipodal <= 1.0, "'antipodal' must be in [0, 1]");
+  need(g.scores.pad_coverage >= 0.0 && g.scores.pad_coverage <= 1.0,
+       "'pad_coverage' must be in [0, 1]");
   g.reachable = f.reachable.value_or(true);
   try {
     g.source = f.source ? graspSourceFromString(*f.source) : GraspSource::kImported;
@@ -145,6 +148,7 @@ void saveGraspPoolJson(const std::string& path, const GraspPool& pool) {
                       {"reachable", g.reachable},
                       {"approach_angle_rad", g.scores.approach_angle},
                       {"config_distance_rad", g.scores.config_distance},
+                      {"pad_coverage", g.scores.pad_coverage},
                       {"source", toString(g.source)}});
   }
   const json j = {{"units", "m"},
@@ -168,6 +172,17 @@ GraspPool loadGraspPoolJson(const std::string& path) {
   }
   if (!j.is_object() || !j.contains("grasps") || !j["grasps"].is_array()) {
     throw Error("grasp pool '" + path + "' needs a top-level object with a 'grasps' array");
+  }
+  // Lengths (position, width) are in `units`: "m" (what Palpate writes; the default) or "mm".
+  double to_metres = 1.0;
+  if (j.contains("units")) {
+    const json& u = j["units"];
+    if (u == "mm") {
+      to_metres = 1e-3;
+    } else if (u != "m") {
+      throw Error("grasp pool '" + path + "': units " + u.dump() +
+                  " is not a length unit Palpate reads; write \"m\" (or \"mm\")");
+    }
   }
   GraspPool pool;
   std::vector<std::string> where;
@@ -211,6 +226,7 @@ GraspPool loadGraspPoolJson(const std::string& path) {
     f.antipodal = num("antipodal");
     f.approach_angle = num("approach_angle_rad");
     f.config_distance = num("config_distance_rad");
+    f.pad_coverage = num("pad_coverage");
     if (o.contains("reachable")) {
       if (!o["reachable"].is_boolean()) throw Error(w + ": 'reachable' must be true or false");
       f.reachable = o["reachable"].get<bool>();
@@ -219,6 +235,8 @@ GraspPool loadGraspPoolJson(const std::string& path) {
       if (!o["source"].is_string()) throw Error(w + ": 'source' must be a string");
       f.source = o["source"].get<std::string>();
     }
+    if (f.position) *f.position *= to_metres;
+    if (f.width) *f.width *= to_metres;
     pool.grasps.push_back(buildGrasp(f, w));
     where.push_back(w);
   }
@@ -273,7 +291,8 @@ const char* const kColumns[] = {"id",
                                 "reachable",
                                 "approach_angle_rad",
                                 "config_distance_rad",
-                                "source"};
+                                "source",
+                                "pad_coverage"};
 
 std::string trim(const std::string& s) {
   std::size_t a = 0, b = s.size();
@@ -309,7 +328,8 @@ void saveGraspPoolCsv(const std::string& path, const GraspPool& pool) {
       out << "," << number(v);
     }
     out << "," << (g.reachable ? "true" : "false") << "," << number(g.scores.approach_angle) << ","
-        << number(g.scores.config_distance) << "," << toString(g.source) << "\n";
+        << number(g.scores.config_distance) << "," << toString(g.source) << ","
+        << number(g.scores.pad_coverage) << "\n";
   }
   if (!out) throw Error("cannot write the grasp pool file '" + path + "'");
 }
@@ -405,6 +425,7 @@ GraspPool loadGraspPoolCsv(const std::string& path) {
     f.antipodal = num("antipodal");
     f.approach_angle = num("approach_angle_rad");
     f.config_distance = num("config_distance_rad");
+    f.pad_coverage = num("pad_coverage");
     if (const std::string* r = cell("reachable")) {
       std::string v = *r;
       std::transform(v.begin(), v.end(), v.begin(),

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "palpate/core/error.h"
+#include "voxel_key.h"
 
 namespace palpate::detail {
 namespace {
@@ -50,8 +51,9 @@ NeighbourGrid::NeighbourGrid(const Cloud& cloud, const std::vector<int>& indices
   for (int iter = 0; iter < 3; ++iter) {
     for (std::size_t j = 0; j < indices.size(); ++j) {
       const Eigen::Vector3d q = (cloud[indices[j]].getVector3fMap().cast<double>() - lo) / cell;
-      keys[j] = (static_cast<std::uint64_t>(q.x()) << 42) |
-                (static_cast<std::uint64_t>(q.y()) << 21) | static_cast<std::uint64_t>(q.z());
+      keys[j] = detail::packVoxelKey(static_cast<std::int64_t>(q.x()),
+                                     static_cast<std::int64_t>(q.y()),
+                                     static_cast<std::int64_t>(q.z()));
     }
     std::sort(keys.begin(), keys.end());
     const double occupied =

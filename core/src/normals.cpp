@@ -10,6 +10,7 @@
 
 #include "neighbour_grid.h"
 #include "palpate/core/error.h"
+#include "parallel_failure.h"
 
 namespace palpate {
 namespace {
@@ -135,33 +136,36 @@ NeighbourTable nearestNeighbours(const Cloud& cloud, int k, int inner) {
   table.sq_dists.assign(n * static_cast<std::size_t>(k), std::numeric_limits<float>::infinity());
   const detail::NeighbourGrid grid(cloud, finite, std::max(1.0, k / 25.0));
   const long long m = static_cast<long long>(finite.size());
+  detail::ParallelFailure failure;  // docs/architecture.md, "Exceptions and OpenMP regions"
 #pragma omp parallel
   {
     std::vector<int> idx;
     std::vector<float> d2;
     detail::NeighbourGrid::Scratch scratch;
 #pragma omp for schedule(static)
-    for (long long f = 0; f < m; ++f) {
-      const std::size_t i = static_cast<std::size_t>(grid.cellOrder()[f]);
-      grid.knn(cloud[i].getVector3fMap(), k, inner < k ? inner : 0, idx, d2, scratch);
-      // The query itself goes first (exact duplicates may have displaced it).
-      const auto self = std::find(idx.begin(), idx.end(), static_cast<int>(i));
-      if (self != idx.end()) {
-        const auto s = self - idx.begin();
-        std::swap(idx[0], idx[s]);
-        std::swap(d2[0], d2[s]);
-      } else {
-        idx.insert(idx.begin(), static_cast<int>(i));
-        d2.insert(d2.begin(), 0.f);
-        if (static_cast<int>(idx.size()) > k) {
-          idx.pop_back();
-          d2.pop_back();
+    for (long long f = 0; f < m; ++f)
+      failure.run([&] {
+        const std::size_t i = static_cast<std::size_t>(grid.cellOrder()[f]);
+        grid.knn(cloud[i].getVector3fMap(), k, inner < k ? inner : 0, idx, d2, scratch);
+        // The query itself goes first (exact duplicates may have displaced it).
+        const auto self = std::find(idx.begin(), idx.end(), static_cast<int>(i));
+        if (self != idx.end()) {
+          const auto s = self - idx.begin();
+          std::swap(idx[0], idx[s]);
+          std::swap(d2[0], d2[s]);
+        } else {
+          idx.insert(idx.begin(), static_cast<int>(i));
+          d2.insert(d2.begin(), 0.f);
+          if (static_cast<int>(idx.size()) > k) {
+            idx.pop_back();
+            d2.pop_back();
+          }
         }
-      }
-      std::copy(idx.begin(), idx.end(), table.indices.begin() + i * k);
-      std::copy(d2.begin(), d2.end(), table.sq_dists.begin() + i * k);
-    }
+        std::copy(idx.begin(), idx.end(), table.indices.begin() + i * k);
+        std::copy(d2.begin(), d2.end(), table.sq_dists.begin() + i * k);
+      });
   }
+  failure.rethrow();
   return table;
 }
 
@@ -214,41 +218,44 @@ Normals computeNormals(const Cloud& cloud, const NeighbourTable& table,
   }
   std::size_t with_normal = 0;
   const long long nn = static_cast<long long>(n);
+  detail::ParallelFailure failure;
 #pragma omp parallel reduction(+ : with_normal)
   {
     pcl::Indices ridx;
     std::vector<float> rd2;
     std::vector<int> buf;
 #pragma omp for schedule(static)
-    for (long long li = 0; li < nn; ++li) {
-      const std::size_t i = static_cast<std::size_t>(li);
-      const PointT& p = cloud[i];
-      if (!isFinitePoint(p)) continue;
-      const int* idx = nullptr;
-      int count = 0;
-      if (params.radius > 0.0) {
-        tree.radiusSearch(p, params.radius, ridx, rd2);
-        buf.assign(ridx.begin(), ridx.end());
-        idx = buf.data();
-        count = static_cast<int>(buf.size());
-      } else {
-        idx = table.row(i);
-        count = params.k;
-      }
-      Eigen::Vector3d normal;
-      double curvature = 0.0;
-      if (!pcaOf(cloud, idx, count, normal, curvature)) continue;
-      if (params.use_cloud_normals) {
-        const Eigen::Vector3f cn = p.getNormalVector3fMap();
-        if (!cn.allFinite() || cn.norm() < 0.5f) continue;
-        normal = cn.cast<double>().normalized();
-      }
-      orientAway(normal, p.getVector3fMap().cast<double>(), out.centroid);
-      out.normal[i] = normal.cast<float>();
-      out.curvature[i] = static_cast<float>(curvature);
-      ++with_normal;
-    }
+    for (long long li = 0; li < nn; ++li)
+      failure.run([&] {
+        const std::size_t i = static_cast<std::size_t>(li);
+        const PointT& p = cloud[i];
+        if (!isFinitePoint(p)) return;
+        const int* idx = nullptr;
+        int count = 0;
+        if (params.radius > 0.0) {
+          tree.radiusSearch(p, params.radius, ridx, rd2);
+          buf.assign(ridx.begin(), ridx.end());
+          idx = buf.data();
+          count = static_cast<int>(buf.size());
+        } else {
+          idx = table.row(i);
+          count = params.k;
+        }
+        Eigen::Vector3d normal;
+        double curvature = 0.0;
+        if (!pcaOf(cloud, idx, count, normal, curvature)) return;
+        if (params.use_cloud_normals) {
+          const Eigen::Vector3f cn = p.getNormalVector3fMap();
+          if (!cn.allFinite() || cn.norm() < 0.5f) return;
+          normal = cn.cast<double>().normalized();
+        }
+        orientAway(normal, p.getVector3fMap().cast<double>(), out.centroid);
+        out.normal[i] = normal.cast<float>();
+        out.curvature[i] = static_cast<float>(curvature);
+        ++with_normal;
+      });
   }
+  failure.rethrow();
   out.with_normal = with_normal;
   if (with_normal == 0) {
     throw Error("normal estimation: no point of the " + std::to_string(n) +

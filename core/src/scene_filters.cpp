@@ -1,4 +1,6 @@
 #include "scene_filters.h"
+#include "parallel_failure.h"
+#include "voxel_key.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,23 +19,30 @@ std::vector<int> removeStatisticalOutliers(const CloudConstPtr& cloud, int k, do
   pcl::search::KdTree<PointT> tree(false);  // unsorted results: faster, the mean needs no order
   tree.setInputCloud(cloud);
   std::vector<double> mean_dist(n, 0.0);
+  detail::ParallelFailure failure;  // docs/architecture.md, "Exceptions and OpenMP regions"
 #pragma omp parallel
   {
-    std::vector<int> nn(k + 1);
-    std::vector<float> d2(k + 1);
+    std::vector<int> nn;
+    std::vector<float> d2;
+    failure.run([&] {
+      nn.resize(k + 1);
+      d2.resize(k + 1);
+    });
 #pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      const int found = tree.nearestKSearch((*cloud)[i], k + 1, nn, d2);
-      double sum = 0.0;
-      int used = 0;
-      for (int j = 0; j < found; ++j) {
-        if (nn[j] == i) continue;  // the query point itself
-        sum += std::sqrt(static_cast<double>(d2[j]));
-        if (++used == k) break;
-      }
-      mean_dist[i] = used > 0 ? sum / used : 0.0;
-    }
+    for (int i = 0; i < n; ++i)
+      failure.run([&] {
+        const int found = tree.nearestKSearch((*cloud)[i], k + 1, nn, d2);
+        double sum = 0.0;
+        int used = 0;
+        for (int j = 0; j < found; ++j) {
+          if (nn[j] == i) continue;  // the query point itself
+          sum += std::sqrt(static_cast<double>(d2[j]));
+          if (++used == k) break;
+        }
+        mean_dist[i] = used > 0 ? sum / used : 0.0;
+      });
   }
+  failure.rethrow();
   // Sequential reduction: the same sums for any thread count.
   double sum = 0.0, sq = 0.0;
   for (double d : mean_dist) {
@@ -58,7 +67,7 @@ std::vector<std::vector<int>> euclideanClusters(const CloudConstPtr& cloud,
   // Voxelize: sort point indices by voxel key.
   const double leaf = tolerance / 2.0;
   struct Entry {
-    std::int64_t key;
+    std::uint64_t key;
     int index;
   };
   std::vector<Entry> entries;
@@ -67,9 +76,10 @@ std::vector<std::vector<int>> euclideanClusters(const CloudConstPtr& cloud,
   for (int i : indices) lo = lo.cwiseMin((*cloud)[i].getVector3fMap());
   for (int i : indices) {
     const Eigen::Vector3f rel = ((*cloud)[i].getVector3fMap() - lo) / static_cast<float>(leaf);
-    const std::int64_t x = static_cast<std::int64_t>(rel.x()), y = static_cast<std::int64_t>(rel.y()),
+    const std::int64_t x = static_cast<std::int64_t>(rel.x()),
+                       y = static_cast<std::int64_t>(rel.y()),
                        z = static_cast<std::int64_t>(rel.z());
-    entries.push_back({(x << 42) | (y << 21) | z, i});
+    entries.push_back({detail::packVoxelKey(x, y, z), i});
   }
   std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
     return a.key != b.key ? a.key < b.key : a.index < b.index;

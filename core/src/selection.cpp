@@ -60,8 +60,10 @@ double rankingKey(const SelectionVote& v, OrientationRanking ranking) {
   return v.phi;
 }
 
-void checkInputs(const std::vector<TactilePose>& poses, const GraspPool& pool,
-                 const SelectionParams& params) {
+}  // namespace
+
+void checkSelectionInputs(const std::vector<TactilePose>& poses, const GraspPool& pool,
+                          const SelectionParams& params) {
   if (poses.empty()) {
     throw Error("selection: no tactile poses; compute the saliency map and tactile poses first");
   }
@@ -71,6 +73,10 @@ void checkInputs(const std::vector<TactilePose>& poses, const GraspPool& pool,
   if (params.per_pose < 1) {
     throw Error("selection: per_pose (n) is " + std::to_string(params.per_pose) +
                 "; it must be at least 1 (paper: 3)");
+  }
+  if (params.max_grasps < 0) {
+    throw Error("selection: max_grasps is " + std::to_string(params.max_grasps) +
+                "; use 0 for no cap or a positive number of grasps");
   }
   if (!std::isfinite(params.radius_override) || params.radius_override < 0.0) {
     throw Error(
@@ -95,17 +101,15 @@ void checkInputs(const std::vector<TactilePose>& poses, const GraspPool& pool,
     if (params.radius_override == 0.0 && !(std::isfinite(p.radius) && p.radius > 0.0)) {
       std::ostringstream os;
       os << "selection: tactile pose " << p.id << " has match radius " << p.radius
-         << " m; it must be a positive number of metres (DESIGN: clamped to [0.01, 0.05])";
+         << " m; it must be a positive number of metres (default: clamped to [0.01, 0.05])";
       throw Error(os.str());
     }
   }
 }
 
-}  // namespace
-
 Selection selectTactileGrasps(const std::vector<TactilePose>& poses, const GraspPool& pool,
                               const SelectionParams& params) {
-  checkInputs(poses, pool, params);
+  checkSelectionInputs(poses, pool, params);
 
   // Radius search on the grasp origins (the paper's "radius based nearest neighbour classifier").
   // The tree is in float; the search uses a small margin and the exact test is redone in double,
@@ -177,7 +181,48 @@ Selection selectTactileGrasps(const std::vector<TactilePose>& poses, const Grasp
     }
     selection.poses.push_back(std::move(ps));
   }
+  selection.n_a_before_cap = selection.grasps.size();
+  if (params.max_grasps > 0) capSelection(selection, params.max_grasps);
   return selection;
+}
+
+void capSelection(Selection& selection, int max_grasps) {
+  if (max_grasps < 1) {
+    throw Error("selection cap: max_grasps is " + std::to_string(max_grasps) +
+                "; it must be a positive number of grasps");
+  }
+  selection.n_a_before_cap = selection.grasps.size();
+  if (selection.grasps.size() <= static_cast<std::size_t>(max_grasps)) return;
+  struct Key {
+    std::size_t order;  // position in the set
+    std::size_t votes;
+    double phi, distance;
+    int id;
+  };
+  std::vector<Key> keys;
+  keys.reserve(selection.grasps.size());
+  for (std::size_t i = 0; i < selection.grasps.size(); ++i) {
+    const SelectedGrasp& g = selection.grasps[i];
+    Key k{i, g.votes.size(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity(), g.grasp_id};
+    for (const SelectionVote& v : g.votes) {
+      k.phi = std::min(k.phi, v.phi);
+      k.distance = std::min(k.distance, v.distance);
+    }
+    keys.push_back(k);
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.votes != b.votes) return a.votes > b.votes;
+    if (a.phi != b.phi) return a.phi < b.phi;
+    if (a.distance != b.distance) return a.distance < b.distance;
+    return a.id < b.id;
+  });
+  keys.resize(static_cast<std::size_t>(max_grasps));
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.order < b.order; });
+  std::vector<SelectedGrasp> kept;
+  kept.reserve(keys.size());
+  for (const Key& k : keys) kept.push_back(std::move(selection.grasps[k.order]));
+  selection.grasps = std::move(kept);
 }
 
 }  // namespace palpate

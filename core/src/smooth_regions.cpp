@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "palpate/core/error.h"
+#include "parallel_failure.h"
 
 namespace palpate {
 namespace {
@@ -166,12 +167,15 @@ SmoothRegions computeSmoothRegions(const Cloud& cloud, const Normals& normals,
   }
   const auto t1 = Clock::now();
   const long long nr = static_cast<long long>(out.regions.size());
+  detail::ParallelFailure failure;  // docs/architecture.md, "Exceptions and OpenMP regions"
 #pragma omp parallel for schedule(dynamic, 1)
-  for (long long r = 0; r < nr; ++r) {
-    SmoothRegion& reg = out.regions[static_cast<std::size_t>(r)];
-    reg.area = estimateSurfaceArea(cloud, reg.indices, normals.normal, params.area_voxel);
-    reg.large = reg.area > params.patch_area;
-  }
+  for (long long r = 0; r < nr; ++r)
+    failure.run([&] {
+      SmoothRegion& reg = out.regions[static_cast<std::size_t>(r)];
+      reg.area = estimateSurfaceArea(cloud, reg.indices, normals.normal, params.area_voxel);
+      reg.large = reg.area > params.patch_area;
+    });
+  failure.rethrow();
   for (std::size_t i = 0; i < n; ++i) {
     const PointT& p = cloud[i];
     if (out.labels[i] < 0 && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))

@@ -18,7 +18,9 @@
 #include "palpate/core/error.h"
 #include "palpate/core/normals.h"
 #include "palpate/core/supervoxels.h"
+#include "parallel_failure.h"
 #include "supervoxel_internal.h"
+#include "voxel_key.h"
 
 namespace palpate {
 namespace {
@@ -141,13 +143,9 @@ std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, in
   const float min_d2 = cell * cell;
   auto keyOf = [&](const Eigen::Vector3f& x, int dx, int dy, int dz) {
     const Eigen::Vector3f q = (x - lo) / cell;
-    const auto kx =
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(q.x()) + dx + 1) & 0x1FFFFF;
-    const auto ky =
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(q.y()) + dy + 1) & 0x1FFFFF;
-    const auto kz =
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(q.z()) + dz + 1) & 0x1FFFFF;
-    return (kx << 42) | (ky << 21) | kz;
+    return detail::packVoxelKey(static_cast<std::int64_t>(q.x()) + dx + 1,
+                                static_cast<std::int64_t>(q.y()) + dy + 1,
+                                static_cast<std::int64_t>(q.z()) + dz + 1);
   };
   std::vector<std::pair<std::uint64_t, int>> scan(count);
   // Scan in a scrambled (but fixed) order: a grid-ordered scan packs seeds regularly at some
@@ -369,9 +367,13 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
   // 1. Voxels and adjacency, one octree per region (regions in parallel).
   auto t0 = Clock::now();
   std::vector<std::vector<Voxel>> per_region(nr);
+  detail::ParallelFailure failure;  // docs/architecture.md, "Exceptions and OpenMP regions"
 #pragma omp parallel for schedule(dynamic, 1)
   for (int r = 0; r < nr; ++r)
-    per_region[r] = voxelizeRegion(cloud, normals, regions[r], r, params.voxel_resolution);
+    failure.run([&] {
+      per_region[r] = voxelizeRegion(cloud, normals, regions[r], r, params.voxel_resolution);
+    });
+  failure.rethrow();
   std::vector<int> base(nr + 1, 0);
   for (int r = 0; r < nr; ++r) base[r + 1] = base[r] + static_cast<int>(per_region[r].size());
   out.voxels.reserve(base[nr]);
@@ -402,23 +404,28 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
 #pragma omp parallel
     {
       // Stamps instead of sort + unique: 2-hop lists hold ~300 entries with repeats.
-      std::vector<int> stamp(nv, -1);
+      std::vector<int> stamp;
+      failure.run([&] { stamp.assign(nv, -1); });
 #pragma omp for schedule(static)
-      for (int v = 0; v < nv; ++v) {
-        std::vector<int>& h = hood[v];
-        stamp[v] = v;
-        auto visit = [&](int u) {
-          if (stamp[u] == v) return;
-          stamp[u] = v;
-          if ((centroids[u] - centroids[v]).squaredNorm() <= r2) h.push_back(u);
-        };
-        for (int g1 : out.voxels[v].neighbours) {
-          visit(g1);
-          for (int g2 : out.voxels[g1].neighbours) visit(g2);
-        }
-        std::sort(h.begin(), h.end());
-      }
+      for (int v = 0; v < nv; ++v)
+        failure.run([&] {
+          if (static_cast<int>(stamp.size()) != nv)
+            return;  // its allocation failed: rethrown below
+          std::vector<int>& h = hood[v];
+          stamp[v] = v;
+          auto visit = [&](int u) {
+            if (stamp[u] == v) return;
+            stamp[u] = v;
+            if ((centroids[u] - centroids[v]).squaredNorm() <= r2) h.push_back(u);
+          };
+          for (int g1 : out.voxels[v].neighbours) {
+            visit(g1);
+            for (int g2 : out.voxels[g1].neighbours) visit(g2);
+          }
+          std::sort(h.begin(), h.end());
+        });
     }
+    failure.rethrow();
     const std::vector<Fpfh> fpfh = computeFpfh(centroids, vnormals, hood);
     for (int v = 0; v < nv; ++v) out.voxels[v].feature.fpfh = fpfh[v];
   }
@@ -429,10 +436,12 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
   const detail::DistanceWeights w = detail::distanceWeights(params);
   std::vector<std::vector<std::vector<int>>> clusters(nr);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int r = 0; r < nr; ++r) {
-    if (base[r + 1] > base[r])
-      clusters[r] = clusterRegion(out.voxels, base[r], base[r + 1] - base[r], params, w);
-  }
+  for (int r = 0; r < nr; ++r)
+    failure.run([&] {
+      if (base[r + 1] > base[r])
+        clusters[r] = clusterRegion(out.voxels, base[r], base[r + 1] - base[r], params, w);
+    });
+  failure.rethrow();
   for (int r = 0; r < nr; ++r) {
     for (auto& m : clusters[r]) {
       Supervoxel sv;
@@ -446,30 +455,32 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
   for (const Supervoxel& sv : out.supervoxels)
     for (int v : sv.voxels) out.voxels[v].supervoxel = sv.label;
 #pragma omp parallel for schedule(dynamic, 16)
-  for (int s = 0; s < nsv; ++s) {
-    Supervoxel& sv = out.supervoxels[s];
-    for (int v : sv.voxels) {
-      const Voxel& vox = out.voxels[v];
-      sv.points.insert(sv.points.end(), vox.points.begin(), vox.points.end());
-      for (int g : vox.neighbours)
-        if (out.voxels[g].supervoxel != s) sv.adjacent.push_back(out.voxels[g].supervoxel);
-    }
-    std::sort(sv.points.begin(), sv.points.end());
-    std::sort(sv.adjacent.begin(), sv.adjacent.end());
-    sv.adjacent.erase(std::unique(sv.adjacent.begin(), sv.adjacent.end()), sv.adjacent.end());
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int i : sv.points) c += cloud[i].getVector3fMap().cast<double>();
-    sv.centroid = c / static_cast<double>(sv.points.size());
-    sv.normal = pcaNormal(cloud, sv.points, object_centroid);
-    if (!sv.normal.allFinite()) {
-      // A supervoxel too thin for PCA (one row of points): use its voxels' mean normal.
-      Eigen::Vector3d nsum = Eigen::Vector3d::Zero();
-      for (int v : sv.voxels) nsum += out.voxels[v].normal.cast<double>();
-      sv.normal = nsum.normalized();
-      if (sv.normal.dot(sv.centroid - object_centroid) < 0) sv.normal = -sv.normal;
-    }
-    sv.feature = meanFeature(out.voxels, sv.voxels, 0);
-  }
+  for (int s = 0; s < nsv; ++s)
+    failure.run([&] {
+      Supervoxel& sv = out.supervoxels[s];
+      for (int v : sv.voxels) {
+        const Voxel& vox = out.voxels[v];
+        sv.points.insert(sv.points.end(), vox.points.begin(), vox.points.end());
+        for (int g : vox.neighbours)
+          if (out.voxels[g].supervoxel != s) sv.adjacent.push_back(out.voxels[g].supervoxel);
+      }
+      std::sort(sv.points.begin(), sv.points.end());
+      std::sort(sv.adjacent.begin(), sv.adjacent.end());
+      sv.adjacent.erase(std::unique(sv.adjacent.begin(), sv.adjacent.end()), sv.adjacent.end());
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int i : sv.points) c += cloud[i].getVector3fMap().cast<double>();
+      sv.centroid = c / static_cast<double>(sv.points.size());
+      sv.normal = pcaNormal(cloud, sv.points, object_centroid);
+      if (!sv.normal.allFinite()) {
+        // A supervoxel too thin for PCA (one row of points): use its voxels' mean normal.
+        Eigen::Vector3d nsum = Eigen::Vector3d::Zero();
+        for (int v : sv.voxels) nsum += out.voxels[v].normal.cast<double>();
+        sv.normal = nsum.normalized();
+        if (sv.normal.dot(sv.centroid - object_centroid) < 0) sv.normal = -sv.normal;
+      }
+      sv.feature = meanFeature(out.voxels, sv.voxels, 0);
+    });
+  failure.rethrow();
   for (const Supervoxel& sv : out.supervoxels)
     for (int i : sv.points) out.point_supervoxel[i] = sv.label;
   out.clustering_ms = msSince(t0);

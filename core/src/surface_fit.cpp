@@ -221,7 +221,7 @@ SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
 pcl::PointCloud<pcl::PointNormal> sampleSurface(const BSplineHeightField& surface, int nx, int ny,
                                                 double x0, double x1, double y0, double y1) {
   if (nx < 2 || ny < 2) {
-    throw Error("surface sampling: the grid must be at least 2 x 2 (DESIGN: 20 x 20), got " +
+    throw Error("surface sampling: the grid must be at least 2 x 2 (default: 20 x 20), got " +
                 std::to_string(nx) + " x " + std::to_string(ny));
   }
   if (!(std::isfinite(x0) && std::isfinite(x1) && std::isfinite(y0) && std::isfinite(y1))) {

@@ -19,12 +19,12 @@ void checkParams(const TactileDescriptorParams& p) {
   std::ostringstream os;
   if (p.grid_x < 2 || p.grid_y < 2) {
     os << "tactile descriptor: the sampling grid " << p.grid_x << " x " << p.grid_y
-       << " must be at least 2 x 2 (DESIGN: 20 x 20)";
+       << " must be at least 2 x 2 (default: 20 x 20)";
   } else if (!(std::isfinite(p.viewpoint_height) && p.viewpoint_height > 0.0)) {
     os << "tactile descriptor: viewpoint_height " << p.viewpoint_height
-       << " m must be positive (DESIGN: 0.1)";
+       << " m must be positive (default: 0.1)";
   } else if (p.min_contact_points < 1) {
-    os << "tactile descriptor: min_contact_points must be at least 1 (default 3)";
+    os << "tactile descriptor: min_contact_points must be at least 1 (default 1)";
   }
   if (!os.str().empty()) throw Error(os.str());
 }

@@ -107,6 +107,11 @@ std::vector<long> probeIndex(const std::vector<Grasp>& grasps,
   return index;
 }
 
+std::string faultReason(const ProbeObservation& probe) {
+  return "probe faulted" + (probe.fault_step.empty() ? "" : " at " + probe.fault_step) +
+         (probe.fault.empty() ? "" : ": " + probe.fault);
+}
+
 std::vector<ProbeFigures> figures(const std::vector<Grasp>& grasps,
                                   const std::vector<ProbeObservation>& probes,
                                   const std::vector<long>& index,
@@ -123,6 +128,13 @@ std::vector<ProbeFigures> figures(const std::vector<Grasp>& grasps,
       continue;
     }
     f.probed = true;
+    const ProbeObservation& probe = probes[static_cast<std::size_t>(index[k])];
+    if (!probe.ok) {  // a faulted probe's pads are no tactile data
+      f.missing_reason = faultReason(probe);
+      f.entropy.pads = {kNaN, kNaN};
+      f.entropy.probe = kNaN;
+      continue;
+    }
     const TactileDescriptor& d = descriptors[static_cast<std::size_t>(index[k])];
     f.descriptor = d.valid();
     f.missing_reason = d.missing_reason;
@@ -168,11 +180,17 @@ TactileComparison compareTactile(const TrialMetrics& metrics, const std::vector<
     const long a = ai[m.algorithm_index], h = hi[m.human_index];
     if (a < 0 || h < 0) {
       t.cosine = kNaN;
-      t.missing_reason = a < 0 ? "algorithm grasp not probed" : "human grasp not probed";
+      t.missing_reason =
+          (a < 0 ? params.algorithm_label : params.human_label) + " grasp not probed";
+    } else if (!algorithm_probes[a].ok || !human_probes[h].ok) {
+      t.cosine = kNaN;
+      t.missing_reason = !algorithm_probes[a].ok
+                             ? params.algorithm_label + " " + faultReason(algorithm_probes[a])
+                             : params.human_label + " " + faultReason(human_probes[h]);
     } else if (!ad[a].valid() || !hd[h].valid()) {
       t.cosine = kNaN;
-      t.missing_reason = !ad[a].valid() ? "algorithm probe: " + ad[a].missing_reason
-                                        : "human probe: " + hd[h].missing_reason;
+      t.missing_reason = !ad[a].valid() ? params.algorithm_label + " probe: " + ad[a].missing_reason
+                                        : params.human_label + " probe: " + hd[h].missing_reason;
     } else {
       t.cosine = cosineSimilarity(ad[a].values, hd[h].values);
     }

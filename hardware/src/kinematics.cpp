@@ -15,7 +15,7 @@
 namespace palpate::hw {
 namespace {
 
-// Classic DH rows of the Gen3 7-DoF (theta offset, d, alpha), a = 0 everywhere (DESIGN.md).
+// Classic DH rows of the Gen3 7-DoF (theta offset, d, alpha), a = 0 everywhere (docs/method.md).
 struct DhRow {
   double theta_offset, d, alpha;
 };
@@ -84,7 +84,7 @@ struct Gen3Kinematics::Impl {
 Gen3Kinematics::Gen3Kinematics(const Gen3Params& params)
     : params_(params), impl_(std::make_unique<Impl>()) {
   checkParams(params_);
-  // DESIGN.md "Verified": a fixed base->0 segment DH(0, pi, 0, 0), then per row a RotZ joint
+  // docs/method.md "Verified": a fixed base->0 segment DH(0, pi, 0, 0), then per row a RotZ joint
   // followed by DH(a = 0, alpha, d, theta offset).
   impl_->chain.addSegment(
       KDL::Segment(KDL::Joint(KDL::Joint::None), KDL::Frame::DH(0, M_PI, 0, 0)));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <sstream>
 
 namespace palpate::hw {
@@ -31,6 +32,27 @@ const char* toString(ProbeStep step) {
   return "?";
 }
 
+const char* observationStepName(ProbeStep step) {
+  switch (step) {
+    case ProbeStep::kPrepare:
+    case ProbeStep::kPreGrasp:
+    case ProbeStep::kApproach:
+      return "approach";
+    case ProbeStep::kClose:
+      return "close";
+    case ProbeStep::kSqueeze:
+    case ProbeStep::kRecord:
+      return "squeeze";
+    case ProbeStep::kRelease:
+      return "release";
+    case ProbeStep::kRetreat:
+      return "retreat";
+    case ProbeStep::kDone:
+      return "";
+  }
+  return "";
+}
+
 const char* toString(ProbeOutcome outcome) {
   switch (outcome) {
     case ProbeOutcome::kContact:
@@ -56,6 +78,11 @@ std::string checkParams(const ProbeParams& p) {
   if (p.frames < 1 || p.tare_frames < 1) os << "frames and tare_frames must be >= 1; ";
   if (p.poll_period.count() <= 0 || p.frame_period.count() < 0) os << "periods must be > 0; ";
   if (!(p.contact_threshold_kpa >= 0)) os << "contact_threshold_kpa must be >= 0; ";
+  if (p.frames > maxRecordFrames(p)) {
+    os << p.frames << " frames at " << toMilliseconds(p.frame_period)
+       << " ms take longer than the record timeout of " << toMilliseconds(p.record_timeout)
+       << " ms (at most " << maxRecordFrames(p) << " frames); ";
+  }
   return os.str();
 }
 
@@ -83,7 +110,9 @@ class Probe {
     if (contact) {
       begin(ProbeStep::kSqueeze);
       const auto& g = rig_.gripper->geometry();
-      const double target = std::max(g.closed_width, rec_.contact_width - p_.squeeze);
+      const double target = p_.squeeze > 0
+                                ? std::max(g.closed_width, rec_.contact_width - p_.squeeze)
+                                : g.closed_width;  // force-limited: the load stops the jaws
       if (!ok(rig_.gripper->command({target, p_.close_speed, p_.squeeze_force}))) return;
       GripperState st;
       if (!ok(waitForGripper(*rig_.gripper, p_.gripper_timeout, p_.poll_period, &st))) return;
@@ -243,11 +272,19 @@ class Probe {
     if (!ok(rig_.gripper->read(st))) return false;
     rec_.squeezed_width = st.width;
     for (int k = 0; k < 2; ++k) {
-      PadRecord& pad = rec_.pads[k];
+      PadTrace& pad = rec_.pads[k];
       pad.base_from_pad = base_from_tcp * tcpFromPad(k, st.width);
       pad.mean = meanPressure(pad.frames);
-      pad.contacts = contactPoints(pad.mean, pad.base_from_pad, rig_.pads[k]->geometry(), p_.foam,
-                                   p_.contact_threshold_kpa);
+      const PadGeometry& g = rig_.pads[k]->geometry();
+      pad.contacts =
+          contactPoints(pad.mean, pad.base_from_pad, g, p_.foam, p_.contact_threshold_kpa);
+      PadObservation& obs = rec_.observation.pads[k];
+      obs.pressure_kpa.resize(g.rows, g.cols);
+      for (int r = 0; r < g.rows; ++r) {
+        for (int c = 0; c < g.cols; ++c) obs.pressure_kpa(r, c) = pad.mean.at(r, c);
+      }
+      obs.contact_points.clear();
+      for (const ContactPoint& cp : pad.contacts) obs.contact_points.push_back(cp.pad);
     }
     return true;
   }
@@ -263,9 +300,25 @@ class Probe {
 
 }  // namespace
 
-ProbeRecord probeGrasp(const ProbeRig& rig, const Grasp& grasp, const ProbeParams& params) {
+namespace {
+
+// The record's observation summary: ok / fault / fault step and the jaw width (the pads are
+// filled when they record).
+void summarise(ProbeRecord& rec) {
+  ProbeObservation& o = rec.observation;
+  o.width_m = rec.squeezed_width;
+  o.ok = rec.outcome != ProbeOutcome::kFault;
+  if (!o.ok) {
+    o.fault = std::string(toString(rec.fault.code)) + ": " + rec.fault.message;
+    o.fault_step = observationStepName(rec.fault_step);
+    if (o.fault_step.empty()) o.fault_step = "approach";
+  }
+}
+
+ProbeRecord probeGraspUnsummarised(const ProbeRig& rig, const Grasp& grasp,
+                                   const ProbeParams& params) {
   ProbeRecord rec;
-  rec.grasp_id = grasp.id;
+  rec.observation.grasp_id = grasp.id;
   if (!rig.arm || !rig.gripper || !rig.pads[0] || !rig.pads[1] || !rig.kinematics) {
     rec.fault = Status::fail(FaultCode::kInvalidCommand,
                              "probe: the rig needs an arm, a gripper, two pads and kinematics");
@@ -287,6 +340,20 @@ ProbeRecord probeGrasp(const ProbeRig& rig, const Grasp& grasp, const ProbeParam
     probe.fail(Status::fail(FaultCode::kInternal, "probe: unexpected non-standard exception"));
   }
   return rec;
+}
+
+}  // namespace
+
+ProbeRecord probeGrasp(const ProbeRig& rig, const Grasp& grasp, const ProbeParams& params) {
+  ProbeRecord rec = probeGraspUnsummarised(rig, grasp, params);
+  summarise(rec);
+  return rec;
+}
+
+int maxRecordFrames(const ProbeParams& params) {
+  if (params.frame_period.count() <= 0) return std::numeric_limits<int>::max();
+  const auto n = params.record_timeout / params.frame_period;
+  return static_cast<int>(std::clamp<decltype(n)>(n, 1, std::numeric_limits<int>::max()));
 }
 
 }  // namespace palpate::hw

@@ -12,11 +12,6 @@
 
 namespace palpate::hw {
 
-Eigen::Vector3d PadGeometry::taxelCentre(int row, int col) const {
-  return Eigen::Vector3d((col + 0.5) * pitchU() - 0.5 * length,
-                         (row + 0.5) * pitchV() - 0.5 * width, 0.0);
-}
-
 double FoamModel::pressureKpa(double compression) const {
   return stiffness * std::max(0.0, compression);
 }
@@ -91,7 +86,7 @@ std::vector<ContactPoint> contactPoints(const PressureFrame& p, const Pose& base
       cp.pressure_kpa = kpa;
       cp.compression = foam.compressionFor(kpa);
       // The object surface sits where the foam is pushed in: below the taxel along -n.
-      cp.pad = g.taxelCentre(r, c) - cp.compression * Eigen::Vector3d::UnitZ();
+      cp.pad = g.taxelCentre3d(r, c) - cp.compression * Eigen::Vector3d::UnitZ();
       cp.base = base_from_pad * cp.pad;
       out.push_back(cp);
     }
@@ -147,6 +142,12 @@ Status TactileSensor::tare(int frames, Duration period) {
 void writePressurePng(const std::string& path, const PressureFrame& f, double full_scale,
                       int scale) {
   if (scale < 1 || !(full_scale > 0)) throw Error("writePressurePng: scale >= 1, full scale > 0");
+  // An empty image (a probe that faulted before its mean was taken) has nothing to draw.
+  if (f.rows < 1 || f.cols < 1 || f.kpa.size() != static_cast<std::size_t>(f.rows) * f.cols) {
+    throw Error("cannot write the pressure image '" + path + "': the pressure frame holds " +
+                std::to_string(f.kpa.size()) + " values, not " + std::to_string(f.rows) + " x " +
+                std::to_string(f.cols));
+  }
   cv::Mat grey(f.rows, f.cols, CV_8UC1);
   for (int r = 0; r < f.rows; ++r)
     for (int c = 0; c < f.cols; ++c)

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "palpate/core/error.h"
+#include "store_internal.h"
 #include "summary_stats.h"
 
 namespace palpate::study {
@@ -16,48 +17,30 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double real(const SqlValue& v) {
-  if (std::holds_alternative<double>(v)) return std::get<double>(v);
-  if (std::holds_alternative<std::int64_t>(v))
-    return static_cast<double>(std::get<std::int64_t>(v));
-  return kNaN;  // NULL = missing
-}
-std::int64_t integer(const SqlValue& v) {
-  return std::holds_alternative<std::int64_t>(v) ? std::get<std::int64_t>(v) : 0;
-}
-std::string text(const SqlValue& v) {
-  return std::holds_alternative<std::string>(v) ? std::get<std::string>(v) : std::string();
-}
-
-bool included(const MetricRecord& r, const AnalysisOptions& o) {
-  if (r.subject_kind != "human" && !o.include_scripted) return false;
-  if (r.pilot && !o.include_pilot) return false;
-  return true;
-}
 
 std::vector<MetricRecord> readRecords(const SqlTable& t) {
   std::vector<MetricRecord> out;
   for (const auto& row : t.rows) {
     MetricRecord r;
     int i = 0;
-    r.participant = text(row[i++]);
-    r.subject_kind = text(row[i++]);
-    r.pilot = integer(row[i++]) != 0;
-    r.object = text(row[i++]);
-    r.abbreviation = text(row[i++]);
-    r.object_position = static_cast<int>(integer(row[i++]));
-    r.trial = static_cast<int>(integer(row[i++])) + 1;
-    r.condition = text(row[i++]);
-    r.grasp_id = static_cast<int>(integer(row[i++]));
-    r.human_grasp_id = static_cast<int>(integer(row[i++]));
-    r.position_error_m = real(row[i++]);
-    r.orientation_error_phi = real(row[i++]);
-    r.orientation_error_geodesic_rad = real(row[i++]);
-    r.orientation_error_jaw_symmetric_rad = real(row[i++]);
-    r.cosine_similarity = real(row[i++]);
-    r.entropy_bits = real(row[i++]);
-    r.human_entropy_bits = real(row[i++]);
-    r.missing_reason = text(row[i++]);
+    r.participant = detail::sqlText(row[i++]);
+    r.subject_kind = detail::sqlText(row[i++]);
+    r.pilot = detail::sqlInteger(row[i++], 0) != 0;
+    r.object = detail::sqlText(row[i++]);
+    r.abbreviation = detail::sqlText(row[i++]);
+    r.object_position = static_cast<int>(detail::sqlInteger(row[i++], 0));
+    r.trial = static_cast<int>(detail::sqlInteger(row[i++], 0)) + 1;
+    r.condition = detail::sqlText(row[i++]);
+    r.grasp_id = static_cast<int>(detail::sqlInteger(row[i++], 0));
+    r.human_grasp_id = static_cast<int>(detail::sqlInteger(row[i++], 0));
+    r.position_error_m = detail::sqlReal(row[i++]);
+    r.orientation_error_phi = detail::sqlReal(row[i++]);
+    r.orientation_error_geodesic_rad = detail::sqlReal(row[i++]);
+    r.orientation_error_jaw_symmetric_rad = detail::sqlReal(row[i++]);
+    r.cosine_similarity = detail::sqlReal(row[i++]);
+    r.entropy_bits = detail::sqlReal(row[i++]);
+    r.human_entropy_bits = detail::sqlReal(row[i++]);
+    r.missing_reason = detail::sqlText(row[i++]);
     out.push_back(std::move(r));
   }
   return out;
@@ -65,8 +48,30 @@ std::vector<MetricRecord> readRecords(const SqlTable& t) {
 
 }  // namespace
 
+bool includedInAnalysis(const MetricRecord& r, const AnalysisOptions& o) {
+  if (r.subject_kind != "human" && !o.include_scripted) return false;
+  if (r.pilot && !o.include_pilot) return false;
+  return true;
+}
+
+ConditionResults loadConditionResults(const SessionStore& store, const std::string& condition,
+                                      const AnalysisOptions& options) {
+  ConditionResults r;
+  r.condition = condition;
+  r.objects = loadObjectColumns(store);
+  r.trials = store.trialsPerObject();
+  const std::vector<MetricRecord> records = loadMetricRecords(store);
+  r.table = computeTableOne(records, r.objects, r.trials, options);
+  r.fig7 = computeFig7(records, r.objects, r.trials, options);
+  for (const auto& m : records) {
+    if (includedInAnalysis(m, options) && m.condition == condition) ++r.records;
+  }
+  return r;
+}
+
 std::vector<MetricRecord> loadMetricRecords(const SessionStore& store) {
-  return readRecords(store.query(
+  return readRecords(detail::StoreSql::query(
+      store,
       "SELECT p.code, t.subject_kind, p.pilot, o.name, o.abbreviation, o.position, "
       "t.trial_index, m.condition, m.grasp_id, m.human_grasp_id, m.position_error_m, "
       "m.orientation_error_phi, m.orientation_error_geodesic_rad, "
@@ -77,7 +82,8 @@ std::vector<MetricRecord> loadMetricRecords(const SessionStore& store) {
 }
 
 std::vector<MetricRecord> loadAgreementRecords(const SessionStore& store) {
-  return readRecords(store.query(
+  return readRecords(detail::StoreSql::query(
+      store,
       "SELECT rp.code, CASE WHEN t.subject_kind = 'human' AND rt.subject_kind = 'human' THEN "
       "'human' ELSE 'scripted' END, MAX(p.pilot, rp.pilot), o.name, o.abbreviation, o.position, "
       "t.trial_index, 'participant:' || p.code, a.grasp_id, a.reference_grasp_id, "
@@ -92,8 +98,9 @@ std::vector<MetricRecord> loadAgreementRecords(const SessionStore& store) {
 std::vector<ObjectColumn> loadObjectColumns(const SessionStore& store) {
   std::vector<ObjectColumn> out;
   for (const auto& row :
-       store.query("SELECT name, abbreviation FROM objects ORDER BY position").rows) {
-    out.push_back({text(row[0]), text(row[1])});
+       detail::StoreSql::query(store, "SELECT name, abbreviation FROM objects ORDER BY position")
+           .rows) {
+    out.push_back({detail::sqlText(row[0]), detail::sqlText(row[1])});
   }
   return out;
 }
@@ -140,7 +147,7 @@ TableOne computeTableOne(const std::vector<MetricRecord>& records,
       groups;
   std::vector<std::string> conditions;
   for (const auto& r : records) {
-    if (!included(r, options)) continue;
+    if (!includedInAnalysis(r, options)) continue;
     if (std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end()) {
       conditions.push_back(r.condition);
     }
@@ -191,7 +198,7 @@ std::vector<Fig7Row> computeFig7(const std::vector<MetricRecord>& records,
   std::vector<Fig7Row> out;
   std::vector<std::string> conditions;
   for (const auto& r : records) {
-    if (included(r, options) &&
+    if (includedInAnalysis(r, options) &&
         std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end()) {
       conditions.push_back(r.condition);
     }
@@ -200,7 +207,7 @@ std::vector<Fig7Row> computeFig7(const std::vector<MetricRecord>& records,
                  const std::string& quantity) {
     std::vector<double> v;
     for (const auto& r : records) {
-      if (!included(r, options) || r.condition != cond || r.trial != trial) continue;
+      if (!includedInAnalysis(r, options) || r.condition != cond || r.trial != trial) continue;
       if (!object.empty() && r.object != object) continue;
       v.push_back(quantity == "cosine_similarity" ? r.cosine_similarity
                   : quantity == "entropy_bits"    ? r.entropy_bits
@@ -230,7 +237,7 @@ std::vector<AgreementCell> computeAgreement(const std::vector<MetricRecord>& rec
   std::map<Key, std::vector<const MetricRecord*>> groups;
   std::vector<Key> order;
   for (const auto& r : records) {
-    if (!included(r, options)) continue;
+    if (!includedInAnalysis(r, options)) continue;
     const Key key{r.participant, r.condition, r.object_position, r.trial};
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(&r);

@@ -3,20 +3,12 @@
 #include <map>
 
 #include "palpate/core/error.h"
-#include "palpate/study/fake_backend.h"
-#include "palpate/study/sim_backend.h"
 
 namespace palpate::study {
 
 namespace {
 std::map<std::string, TrialBackendFactory>& registry() {
-  static std::map<std::string, TrialBackendFactory> r{
-      {"fake", [](const StudyDefinition& def) -> std::unique_ptr<TrialBackend> {
-         return std::make_unique<FakeTrialBackend>(fakeBackendParams(def.backend_params));
-       }},
-      {"sim", [](const StudyDefinition& def) -> std::unique_ptr<TrialBackend> {
-         return std::make_unique<SimTrialBackend>(def, simBackendParams(def));
-       }}};
+  static std::map<std::string, TrialBackendFactory> r;
   return r;
 }
 }  // namespace
@@ -37,9 +29,11 @@ std::unique_ptr<TrialBackend> makeTrialBackend(const std::string& name,
   if (it == registry().end()) {
     std::string list;
     for (const auto& n : trialBackendNames()) list += (list.empty() ? "" : ", ") + n;
-    throw Error("trial backend '" + name + "' is not available in this build (available: " + list +
-                "); 'sim' runs the method on the simulated robot, 'fake' is a dry run with synthetic "
-                "data");
+    throw Error(
+        "trial backend '" + name + "' is not available in this program (available: " +
+        (list.empty() ? std::string("none") : list) +
+        "); 'sim' runs the method on the simulated robot, 'fake' is a dry run with synthetic "
+        "data: a program offers them by calling registerSimulationBackends() at start-up");
   }
   return it->second(def);
 }

@@ -15,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/version.h"
+#include "store_internal.h"
 
 namespace palpate::study {
 
@@ -32,21 +34,11 @@ std::string num(double v) {
   return buf;
 }
 
-std::string field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
-}
-
 std::string cell(const SqlValue& v) {
   if (std::holds_alternative<std::nullptr_t>(v)) return "";
   if (std::holds_alternative<std::int64_t>(v)) return std::to_string(std::get<std::int64_t>(v));
   if (std::holds_alternative<double>(v)) return num(std::get<double>(v));
-  return field(std::get<std::string>(v));
+  return csvField(std::get<std::string>(v));
 }
 
 class CsvWriter {
@@ -86,14 +78,14 @@ void ensureDir(const std::string& dir) {
 }
 
 std::vector<std::string> recordFields(const MetricRecord& r) {
-  return {field(r.participant),
+  return {csvField(r.participant),
           r.subject_kind,
           r.pilot ? "1" : "0",
-          field(r.object),
-          field(r.abbreviation),
+          csvField(r.object),
+          csvField(r.abbreviation),
           std::to_string(r.object_position),
           std::to_string(r.trial),
-          field(r.condition),
+          csvField(r.condition),
           std::to_string(r.grasp_id),
           std::to_string(r.human_grasp_id),
           num(r.position_error_m),
@@ -103,7 +95,7 @@ std::vector<std::string> recordFields(const MetricRecord& r) {
           num(r.cosine_similarity),
           num(r.entropy_bits),
           num(r.human_entropy_bits),
-          field(r.missing_reason)};
+          csvField(r.missing_reason)};
 }
 
 const std::vector<std::string> kRecordHeader{"participant",
@@ -138,10 +130,14 @@ left out of human analyses unless asked).
   the number the subject had to pick), capture_attempt, seed, the current cloud file (relative
   to the store) with its FNV-1a 64 checksum and point count.
 - grasps.csv: one row per grasp per set: set = pool (every pool grasp, rank -1) or the
-  algorithm / random / top_ranked / human selections (rank = order in the set).
+  algorithm / random / top_ranked / human selections (rank = order in the set); pad_coverage =
+  the fraction of the pad area facing object points at the planned pose.
 - probes.csv: one row per executed grasp: sets it belongs to, ok / fault / fault_step, the
   gripper width at the squeeze, per pad the peak and mean pressure and the number of contact
   points.
+- oracle_probes.csv: trials picked by the informativeness oracle (scripted:oracle) only: its
+  own probe of every pool grasp (kept apart from probes.csv): ok / fault, GLCM entropy (paper
+  eq. 5-6) of each pad and their mean, contact taxels per pad and the contact area.
 - taxels.csv: every taxel of every probe: pad (0, 1), row (0-9, along the 30 mm side), col
   (0-17, along the 55 mm side), pressure_kpa.
 - metrics.csv: one row per compared grasp of each condition: its nearest human grasp,
@@ -181,11 +177,15 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
     CsvWriter gw(path("grasps.csv"),
                  {"participant", "object", "trial", "set", "rank", "grasp_id", "x_m", "y_m", "z_m",
                   "qw", "qx", "qy", "qz", "width_m", "score", "antipodal", "approach_angle_rad",
-                  "config_distance_rad", "reachable"});
+                  "config_distance_rad", "reachable", "pad_coverage"});
     CsvWriter pw(path("probes.csv"),
                  {"participant", "object", "trial", "grasp_id", "sets", "ok", "fault", "fault_step",
                   "width_m", "pad0_peak_kpa", "pad0_mean_kpa", "pad0_contacts", "pad1_peak_kpa",
                   "pad1_mean_kpa", "pad1_contacts"});
+    CsvWriter ow(path("oracle_probes.csv"),
+                 {"participant", "object", "trial", "grasp_id", "ok", "fault", "entropy_bits",
+                  "pad0_entropy_bits", "pad1_entropy_bits", "pad0_contact_taxels",
+                  "pad1_contact_taxels", "contact_area_m2"});
     CsvWriter xw(path("taxels.csv"), {"participant", "object", "trial", "grasp_id", "pad", "row",
                                       "col", "pressure_kpa"});
     for (const TrialRow& t : trials) {
@@ -195,10 +195,10 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
       const auto capture = store.currentCapture(t.id);
       std::string rel_file;
       if (capture) rel_file = fs::relative(capture->file, store.dir()).string();
-      tw.row({field(t.participant), t.subject_kind, pilot[t.participant] ? "1" : "0",
-              field(t.object), field(abbr), trial, std::to_string(t.sequence), toString(t.status),
-              toString(t.step), field(t.skip_reason), std::to_string(t.n_a),
-              std::to_string(t.capture_attempt), std::to_string(t.seed), field(rel_file),
+      tw.row({csvField(t.participant), t.subject_kind, pilot[t.participant] ? "1" : "0",
+              csvField(t.object), csvField(abbr), trial, std::to_string(t.sequence), toString(t.status),
+              toString(t.step), csvField(t.skip_reason), std::to_string(t.n_a),
+              std::to_string(t.capture_attempt), std::to_string(t.seed), csvField(rel_file),
               capture ? capture->checksum : "", capture ? std::to_string(capture->points) : ""});
       nlohmann::json tj = {{"participant", t.participant},       {"subject_kind", t.subject_kind},
                            {"subject_source", t.subject_source}, {"object", t.object},
@@ -217,11 +217,11 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
       auto graspRow = [&](const std::string& set, int rank, const Grasp& g) {
         const Eigen::Vector3d p = g.position();
         const Eigen::Quaterniond q = g.quaternion();
-        gw.row({field(t.participant), field(t.object), trial, set, std::to_string(rank),
+        gw.row({csvField(t.participant), csvField(t.object), trial, set, std::to_string(rank),
                 std::to_string(g.id), num(p.x()), num(p.y()), num(p.z()), num(q.w()), num(q.x()),
                 num(q.y()), num(q.z()), num(g.width), num(g.scores.score), num(g.scores.antipodal),
                 num(g.scores.approach_angle), num(g.scores.config_distance),
-                g.reachable ? "1" : "0"});
+                g.reachable ? "1" : "0", num(g.scores.pad_coverage)});
         ++summary.grasps;
       };
       for (const auto& g : pool.grasps) graspRow("pool", -1, g);
@@ -243,13 +243,13 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
         ++summary.probes;
         std::string sets;
         for (const auto& s : sets_of[pr.grasp_id]) sets += (sets.empty() ? "" : ";") + s;
-        std::vector<std::string> f{field(t.participant),
-                                   field(t.object),
+        std::vector<std::string> f{csvField(t.participant),
+                                   csvField(t.object),
                                    trial,
                                    std::to_string(pr.grasp_id),
                                    sets,
                                    pr.ok ? "1" : "0",
-                                   field(pr.fault),
+                                   csvField(pr.fault),
                                    pr.fault_step,
                                    num(pr.width_m)};
         nlohmann::json pj = {{"grasp_id", pr.grasp_id},
@@ -266,7 +266,7 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
           if (!pr.ok) continue;
           for (int r = 0; r < m.rows(); ++r) {
             for (int c = 0; c < m.cols(); ++c) {
-              xw.row({field(t.participant), field(t.object), trial, std::to_string(pr.grasp_id),
+              xw.row({csvField(t.participant), csvField(t.object), trial, std::to_string(pr.grasp_id),
                       std::to_string(pad), std::to_string(r), std::to_string(c), num(m(r, c))});
             }
           }
@@ -275,12 +275,20 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
         probes_json.push_back(pj);
       }
       tj["probes"] = probes_json;
+      for (const OracleProbe& op : store.oracleProbes(t.id)) {
+        ow.row({csvField(t.participant), csvField(t.object), trial, std::to_string(op.grasp_id),
+                op.ok ? "1" : "0", csvField(op.fault), num(op.entropy_bits),
+                num(op.pad_entropy_bits[0]), num(op.pad_entropy_bits[1]),
+                std::to_string(op.contact_taxels[0]), std::to_string(op.contact_taxels[1]),
+                num(op.contact_area_m2)});
+      }
       trials_json.push_back(tj);
     }
     tw.close();
     gw.close();
     pw.close();
     xw.close();
+    ow.close();
   }
 
   const auto metrics = loadMetricRecords(store);
@@ -296,7 +304,8 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
   {
     CsvWriter ew(path("events.csv"), {"event_id", "participant", "object", "trial", "kind",
                                       "grasp_id", "payload_json", "wall_time", "mono_ns"});
-    const SqlTable ev = store.query(
+    const SqlTable ev = detail::StoreSql::query(
+        store,
         "SELECT e.id, p.code, o.name, t.trial_index + 1, e.kind, e.grasp_id, e.payload_json, "
         "e.wall_time, e.mono_ns FROM events e LEFT JOIN trials t ON t.id = e.trial_id LEFT JOIN "
         "participants p ON p.id = t.participant_id LEFT JOIN objects o ON o.id = t.object_id "
@@ -311,7 +320,7 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
   }
 
   auto tableJson = [&](const std::string& sql) {
-    const SqlTable t = store.query(sql);
+    const SqlTable t = detail::StoreSql::query(store, sql);
     nlohmann::json a = nlohmann::json::array();
     for (const auto& row : t.rows) {
       nlohmann::json o = nlohmann::json::object();

@@ -51,6 +51,25 @@ std::vector<ProbeResult> probesOf(const std::vector<ProbeResult>& all,
   return out;
 }
 
+// The backend's missing reasons call the two sides "compared" and "reference"; the stored ones
+// name the condition and the participant.
+std::string relabel(std::string reason, Condition cond) {
+  const std::string who = cond == Condition::kAlgorithm ? "algorithm"
+                          : cond == Condition::kRandom  ? "random control"
+                                                        : "top-ranked control";
+  const std::pair<std::string, std::string> names[] = {
+      {"compared probe", who + " probe"},   {"compared set", who + " set"},
+      {"compared grasp", who + " grasp"},   {"reference probe", "participant probe"},
+      {"reference set", "participant set"}, {"reference grasp", "participant grasp"}};
+  for (const auto& [from, to] : names) {
+    for (std::size_t at = reason.find(from); at != std::string::npos;
+         at = reason.find(from, at + to.size())) {
+      reason.replace(at, from.size(), to);
+    }
+  }
+  return reason;
+}
+
 const StoredSelection* findSelection(const std::vector<StoredSelection>& all,
                                      const std::string& condition) {
   for (const auto& s : all) {
@@ -126,21 +145,8 @@ CaptureResult ProtocolEngine::loadCapture(std::int64_t trial_id) {
   const auto stored = store_.currentCapture(trial_id);
   PALPATE_CHECK(stored.has_value(), "trial " << trial_id << " has no capture");
   if (stored->cloud_id == cached_cloud_id_ && cached_capture_.cloud) return cached_capture_;
-  std::error_code ec;
-  if (!fs::is_regular_file(stored->file, ec)) {
-    throw Error("the capture of trial " + std::to_string(trial_id) + " ('" + stored->file +
-                "') is missing; restore the store's clouds/ folder, or redo the capture");
-  }
-  const std::string sum = detail::fileChecksum(stored->file);
-  if (sum != stored->checksum) {
-    throw Error("the capture file '" + stored->file + "' does not match its checksum (" + sum +
-                " vs " + stored->checksum +
-                " recorded); it was changed or damaged. Redo the "
-                "capture of trial " +
-                std::to_string(trial_id));
-  }
   CaptureResult c;
-  c.cloud = loadCloud(stored->file).cloud;
+  c.cloud = loadCloud(store_.verifiedCaptureFile(trial_id, *stored)).cloud;
   c.base_from_camera = stored->base_from_camera;
   c.source = stored->source;
   cached_cloud_id_ = stored->cloud_id;
@@ -156,6 +162,9 @@ void ProtocolEngine::doCapture(const TrialRow& t) {
   req.base_from_object = objectPose(def_, t.object_index, t.trial_index);
   req.seed = deriveSeed(t.seed, {10, static_cast<std::uint64_t>(t.capture_attempt)});
   req.attempt = t.capture_attempt;
+  req.record_dir = (fs::path(store_.dir()) / "captures" / ("trial_" + std::to_string(t.id)) /
+                    ("attempt_" + std::to_string(t.capture_attempt)))
+                       .string();
   const CaptureResult c = backend_.capture(req);
   if (!c.cloud || c.cloud->empty()) {
     throw Error("the capture of '" + t.object + "' (trial " + std::to_string(t.trial_index + 1) +
@@ -221,10 +230,8 @@ void ProtocolEngine::doSelect(const TrialRow& t) {
   store_.commitSelections(t.id, pool_id, sels);
 }
 
-bool ProtocolEngine::doExecute(const TrialRow& t, const std::atomic<bool>* stop) {
-  const CaptureResult c = loadCapture(t.id);
-  const GraspPool pool = store_.pool(*store_.currentPoolId(t.id));
-  const auto sels = store_.selections(t.id);
+std::vector<int> ProtocolEngine::probeOrder(std::int64_t trial_id) const {
+  const auto sels = store_.selections(trial_id);
   // Human picks first, then each condition's; a grasp in several sets is probed once.
   std::vector<int> order;
   std::set<int> queued;
@@ -234,23 +241,78 @@ bool ProtocolEngine::doExecute(const TrialRow& t, const std::atomic<bool>* stop)
       if (queued.insert(id).second) order.push_back(id);
     }
   };
-  queue(findSelection(sels, "human"));
+  queue(findSelection(sels, kHumanSelection));
   for (Condition cond : def_.conditions) queue(findSelection(sels, toString(cond)));
+  return order;
+}
+
+std::vector<int> ProtocolEngine::probesRemaining(std::int64_t trial_id) const {
   std::set<int> done;
-  for (const auto& p : store_.probes(t.id)) done.insert(p.grasp_id);
-  for (int id : order) {
-    if (done.count(id)) continue;
-    if (stopRequested(stop)) return false;
-    ProbeResult r = backend_.probe(c, findGrasp(pool, id),
-                                   deriveSeed(t.seed, {40, static_cast<std::uint64_t>(id)}));
-    r.grasp_id = id;
+  for (const auto& p : store_.probes(trial_id)) done.insert(p.grasp_id);
+  std::vector<int> out;
+  for (int id : probeOrder(trial_id)) {
+    if (!done.count(id)) out.push_back(id);
+  }
+  return out;
+}
+
+bool ProtocolEngine::doExecute(const TrialRow& t, const std::atomic<bool>* stop) {
+  const CaptureResult c = loadCapture(t.id);
+  const GraspPool pool = store_.pool(*store_.currentPoolId(t.id));
+  const auto sels = store_.selections(t.id);
+  // The request lists every grasp of probeOrder with the sets it belongs to; those with a stored
+  // probe are marked done (a resumed execution probes only the rest).
+  ExecutionRequest req;
+  req.trial_id = t.id;
+  req.participant = t.participant;
+  req.object = t.object;
+  req.trial_index = t.trial_index;
+  req.capture = &c;
+  std::map<int, std::size_t> index;
+  for (int id : probeOrder(t.id)) {
+    index.emplace(id, req.items.size());
+    ExecutionRequest::Item item;
+    item.grasp = findGrasp(pool, id);
+    item.seed = deriveSeed(t.seed, {40, static_cast<std::uint64_t>(id)});
+    req.items.push_back(std::move(item));
+  }
+  std::vector<std::string> set_names{kHumanSelection};
+  for (Condition cond : def_.conditions) set_names.push_back(toString(cond));
+  for (const auto& name : set_names) {
+    if (const StoredSelection* s = findSelection(sels, name)) {
+      for (int id : s->grasp_ids) req.items[index.at(id)].conditions.push_back(name);
+    }
+  }
+  for (const auto& p : store_.probes(t.id)) {
+    const auto it = index.find(p.grasp_id);
+    if (it != index.end()) req.items[it->second].done = true;
+  }
+  req.exchange_dir =
+      (fs::path(store_.dir()) / "execution" / ("trial_" + std::to_string(t.id))).string();
+  const PadGeometry pad_geometry;
+  const auto commit = [&](const ProbeResult& r) {
+    const auto it = index.find(r.grasp_id);
+    if (it == index.end() || req.items[it->second].done) {
+      throw InternalError("the backend executed grasp " + std::to_string(r.grasp_id) +
+                          ", which is not to be probed in this trial");
+    }
     for (const auto& pad : r.pads) {
-      if (pad.pressure_kpa.rows() != PadRecord::kRows ||
-          pad.pressure_kpa.cols() != PadRecord::kCols) {
-        throw InternalError("the backend's pressure image is not 10 x 18");
+      if (pad.pressure_kpa.rows() != pad_geometry.rows ||
+          pad.pressure_kpa.cols() != pad_geometry.cols) {
+        throw InternalError("the backend's pressure image is not " +
+                            std::to_string(pad_geometry.rows) + " x " +
+                            std::to_string(pad_geometry.cols));
       }
     }
     store_.commitProbe(t.id, r);
+    req.items[it->second].done = true;
+  };
+  if (!backend_.execute(req, commit, stop)) return false;
+  for (const auto& item : req.items) {
+    if (!item.done) {
+      throw InternalError("the backend's execution left grasp " + std::to_string(item.grasp.id) +
+                          " without a probe");
+    }
   }
   store_.setStep(t.id, TrialStep::kMetrics);
   return true;
@@ -260,7 +322,7 @@ void ProtocolEngine::doMetrics(const TrialRow& t) {
   const GraspPool pool = store_.pool(*store_.currentPoolId(t.id));
   const auto sels = store_.selections(t.id);
   const auto probes = store_.probes(t.id);
-  const StoredSelection* human_sel = findSelection(sels, "human");
+  const StoredSelection* human_sel = findSelection(sels, kHumanSelection);
   PALPATE_CHECK(human_sel, "metrics without the subject's selection");
   const auto human = graspsOf(pool, human_sel->grasp_ids, GraspSource::kHuman);
   const auto human_probes = probesOf(probes, human_sel->grasp_ids);
@@ -276,7 +338,10 @@ void ProtocolEngine::doMetrics(const TrialRow& t) {
     PALPATE_CHECK(matches.size() == grasps.size(), "the backend compared "
                                                        << matches.size() << " of " << grasps.size()
                                                        << " grasps");
-    for (const auto& m : matches) rows.push_back({toString(cond), m});
+    for (MatchMetrics m : matches) {
+      m.missing_reason = relabel(m.missing_reason, cond);
+      rows.push_back({toString(cond), m});
+    }
   }
   // Inter-participant agreement: this subject's picks against every earlier participant's on
   // the same object and trial (same seeded pose, so base-frame grasps are comparable).
@@ -287,7 +352,7 @@ void ProtocolEngine::doMetrics(const TrialRow& t) {
       continue;
     }
     const auto other_sels = store_.selections(other.id);
-    const StoredSelection* other_human = findSelection(other_sels, "human");
+    const StoredSelection* other_human = findSelection(other_sels, kHumanSelection);
     if (!other_human) continue;
     const GraspPool other_pool = store_.pool(*store_.currentPoolId(other.id));
     const auto reference = graspsOf(other_pool, other_human->grasp_ids, GraspSource::kHuman);
@@ -401,6 +466,29 @@ void ProtocolEngine::confirm(std::int64_t trial_id) {
   store_.confirmHuman(trial_id, replayPicks(store_.subjectEvents(trial_id)));
 }
 
+void ProtocolEngine::apply(std::int64_t trial_id, const SubjectAction& a) {
+  switch (a.kind) {
+    case SubjectEventKind::kSelect:
+      select(trial_id, a.grasp_id);
+      return;
+    case SubjectEventKind::kDeselect:
+      deselect(trial_id, a.grasp_id);
+      return;
+    case SubjectEventKind::kUndo:
+      undo(trial_id);
+      return;
+    case SubjectEventKind::kRedo:
+      a.picked ? select(trial_id, a.grasp_id) : deselect(trial_id, a.grasp_id);
+      return;
+    case SubjectEventKind::kViewChange:
+      viewChange(trial_id, a.camera);
+      return;
+    case SubjectEventKind::kConfirm:
+      confirm(trial_id);
+      return;
+  }
+}
+
 void ProtocolEngine::pause(std::int64_t trial_id, const std::string& reason) {
   store_.pauseTrial(trial_id, reason);
 }
@@ -437,26 +525,8 @@ bool ProtocolEngine::runTrial(std::int64_t trial_id, Subject& subject,
       if (stopRequested(stop)) return stopHere();
       const SubjectView view = subjectView(trial_id);
       const SubjectAction a = subject.next(view);
-      if (a.kind == SubjectAction::Kind::kConfirm) {
-        confirm(trial_id);
-        break;
-      }
-      switch (a.kind) {
-        case SubjectAction::Kind::kSelect:
-          select(trial_id, a.grasp_id);
-          break;
-        case SubjectAction::Kind::kDeselect:
-          deselect(trial_id, a.grasp_id);
-          break;
-        case SubjectAction::Kind::kUndo:
-          undo(trial_id);
-          break;
-        case SubjectAction::Kind::kViewChange:
-          viewChange(trial_id, a.camera);
-          break;
-        default:
-          break;
-      }
+      apply(trial_id, a);
+      if (a.kind == SubjectAction::Kind::kConfirm) break;
     }
   }
 }

@@ -7,9 +7,14 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/version.h"
 #include "palpate/study/export.h"
+#include "palpate/study/informativeness.h"
+#include "store_internal.h"
 
 namespace palpate::study {
 
@@ -31,28 +36,11 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
-}
-
 void writeFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
   if (!out) throw Error("cannot write '" + path + "' (disk full or read-only?)");
-}
-
-std::string conditionLabel(const std::string& c) {
-  if (c == "algorithm") return "Ours";
-  if (c == "random") return "Random from pool";
-  if (c == "top_ranked") return "Top-ranked from pool";
-  return c;
 }
 
 }  // namespace
@@ -66,19 +54,18 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
   }
   ReportSummary summary;
   const auto objects = loadObjectColumns(store);
-  const int trials = static_cast<int>(std::get<std::int64_t>(
-      store.query("SELECT trials_per_object FROM studies").rows.at(0).at(0)));
-  const std::string title =
-      std::get<std::string>(store.query("SELECT title FROM studies").rows.at(0).at(0));
+  const int trials = store.trialsPerObject();
+  const std::string title = store.title();
   const auto records = loadMetricRecords(store);
   const auto agreement_records = loadAgreementRecords(store);
   summary.table = computeTableOne(records, objects, trials, options);
   const auto fig7 = computeFig7(records, objects, trials, options);
   const auto agreement = computeAgreement(agreement_records, options);
+  const std::string who = participantLabel(store, options);
+  const bool people = who == "Human";
+  const InformativenessReport info = loadInformativeness(store, options);
   for (const auto& r : records) {
-    const bool in = (r.subject_kind == "human" || options.include_scripted) &&
-                    (!r.pilot || options.include_pilot);
-    (in ? summary.records : summary.excluded)++;
+    (includedInAnalysis(r, options) ? summary.records : summary.excluded)++;
   }
   auto path = [&](const char* name) {
     const std::string p = fs::absolute(fs::path(out_dir) / name).string();
@@ -127,10 +114,14 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
      << "; left out: " << summary.excluded << " ("
      << (options.include_scripted ? "scripted included" : "scripted excluded") << ", "
      << (options.include_pilot ? "pilot included" : "pilot excluded") << ").\n\n";
-  md << "## Table I\n\nAverage distance between each compared grasp and its nearest human-"
-        "selected grasp, per object and trial: position error (m) and orientation error phi "
-        "(rad, paper eq. 3); mean over the participants' per-trial averages.\n\n";
-  md << "| | Human baseline vs. |";
+  if (!people) {
+    md << "Reference picks: " << who << " in the subject's place, not a person.\n\n";
+  }
+  md << "## Table I\n\nAverage distance between each compared grasp and its nearest "
+     << (people ? "human-selected" : "reference") << " grasp, per object and trial: position "
+     << "error (m) and orientation error phi (rad, paper eq. 3); mean over the participants' "
+        "per-trial averages.\n\n";
+  md << "| | " << (people ? std::string("Human baseline") : who) << " vs. |";
   for (const auto& o : objects) md << " " << o.abbreviation << " |";
   md << "\n|---|---|";
   for (std::size_t i = 0; i < objects.size(); ++i) md << "---:|";
@@ -167,8 +158,10 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
        << r.missing << " | " << fixed(r.mean, 3) << " ± " << fixed(r.standard_error, 3) << " |\n";
   }
   md << "\nTactile image entropy (bits, mean ± SE over matched pairs), per object: the "
-        "condition's probes vs the matched human probes.\n\n| condition | object | trial | "
-        "condition entropy | human entropy |\n|---|---|---:|---|---|\n";
+        "condition's probes vs the matched "
+     << (people ? "human" : "reference") << " probes (" << who
+     << ").\n\n| condition | object | trial | condition entropy | "
+     << (people ? std::string("human") : who) << " entropy |\n|---|---|---:|---|---|\n";
   for (const auto& r : fig7) {
     if (r.object.empty() || r.quantity != "entropy_bits") continue;
     const Fig7Row* h = nullptr;
@@ -183,6 +176,44 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
        << (h ? fixed(h->mean, 3) + " ± " + fixed(h->standard_error, 3) : std::string("–"))
        << " |\n";
   }
+  md << "\n## Informativeness relative to chance\n\n";
+  if (info.empty()) {
+    md << "No included trial was picked by the informativeness oracle (`--participant "
+          "scripted:oracle` on the simulator), so there is no chance and no best-possible "
+          "level to place the conditions between.\n";
+  } else {
+    md << "On the " << info.trials.size() << " trials picked by the oracle (which probed every "
+       << "pool grasp): each condition's mean probe entropy x per trial, as (x - chance) / "
+          "(oracle - chance), chance = the pool's mean entropy, oracle = the oracle's n_a "
+          "grasps' mean; 0 = chance, 1 = the best possible set. Mean over trials with a "
+          "bootstrap 95% interval.\n\n| condition | trials | mean entropy (bits) | normalized "
+          "informativeness | 95% interval |\n|---|---:|---:|---:|---|\n";
+    for (const auto& c : info.conditions) {
+      md << "| " << conditionLabel(c.condition) << " | " << c.trials << " | "
+         << fixed(c.mean_entropy, 3) << " | " << fixed(c.mean, 3) << " | ["
+         << fixed(c.interval.lower, 3) << ", " << fixed(c.interval.upper, 3) << "] |\n";
+    }
+    const auto& pc = info.control;
+    md << "\nPositive control, the oracle's set vs the random control, paired over " << pc.trials
+       << " trials: mean entropy " << fixed(pc.oracle_entropy, 3) << " vs "
+       << fixed(pc.random_entropy, 3)
+       << " bits, Wilcoxon signed-rank V = " << fixed(pc.test.v_plus, 1)
+       << ", p = " << num(pc.test.p_value, 3)
+       << (pc.test.exact ? " (exact)" : " (normal approximation)") << ".\n";
+    std::ostringstream inf;
+    inf << "participant,object,trial,pool_probes,pool_faults,chance_bits,pool_p10_bits,"
+           "pool_median_bits,pool_p90_bits,oracle_bits,condition,condition_bits,normalized\n";
+    for (const auto& t : info.trials) {
+      for (const auto& [cond, x] : t.condition_entropy) {
+        inf << csvField(t.participant) << "," << csvField(t.object) << "," << t.trial << ","
+            << t.pool_probes << "," << t.pool_faults << "," << num(t.chance) << ","
+            << num(t.pool_p10) << "," << num(t.pool_median) << "," << num(t.pool_p90) << ","
+            << num(t.oracle) << "," << cond << "," << num(x) << "," << num(t.normalized.at(cond))
+            << "\n";
+      }
+    }
+    writeFile(path("informativeness.csv"), inf.str());
+  }
   md << "\n## Inter-participant agreement\n\n";
   if (agreement.empty()) {
     md << "Fewer than two included participants did the same trial.\n";
@@ -196,7 +227,39 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
          << fixed(a.orientation_error_phi, 3) << " |\n";
     }
   }
-  md << "\nFiles: table1.csv, fig7.csv, agreement.csv (tidy; columns in their headers).\n";
+  // n_a per trial: the algorithm set's size after the study's cap (method.selection.max_grasps)
+  // and before it, from the current (not superseded) pool's algorithm selection.
+  const SqlTable na = detail::StoreSql::query(
+      store,
+      "SELECT p.code, o.name, t.trial_index, t.n_a, s.details_json FROM trials t "
+      "JOIN participants p ON p.id = t.participant_id JOIN objects o ON o.id = t.object_id "
+      "JOIN pools pl ON pl.trial_id = t.id AND pl.superseded = 0 "
+      "JOIN selections s ON s.pool_id = pl.id AND s.condition = 'algorithm' "
+      "ORDER BY p.position, t.sequence");
+  md << "\n## n_a per trial\n\n";
+  if (na.rows.empty()) {
+    md << "No trial has an algorithm selection yet.\n";
+  } else {
+    md << "The algorithm set's size before and after the study's cap on n_a "
+          "(method.selection.max_grasps; none = the paper's n_a).\n\n| participant | object | "
+          "trial | n_a before cap | n_a | cap |\n|---|---|---:|---:|---:|---|\n";
+    for (const auto& row : na.rows) {
+      const std::int64_t n_a = std::get<std::int64_t>(row[3]);
+      const auto details = nlohmann::json::parse(std::get<std::string>(row[4]), nullptr, false);
+      std::string before = std::to_string(n_a), cap = "none";
+      if (details.is_object() && details.contains("n_a_before_cap")) {
+        before = details["n_a_before_cap"].dump();
+      }
+      if (details.is_object() && details.value("max_grasps", 0) > 0) {
+        cap = details["max_grasps"].dump();
+      }
+      md << "| " << std::get<std::string>(row[0]) << " | " << std::get<std::string>(row[1])
+         << " | " << std::get<std::int64_t>(row[2]) + 1 << " | " << before << " | " << n_a
+         << " | " << cap << " |\n";
+    }
+  }
+  md << "\nFiles: table1.csv, fig7.csv, agreement.csv"
+     << (info.empty() ? "" : ", informativeness.csv") << " (tidy; columns in their headers).\n";
   writeFile(path("report.md"), md.str());
   return summary;
 }

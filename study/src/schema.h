@@ -2,8 +2,9 @@
 
 // The session store's schema and its migrations (private to palpate_study).
 //
-// Schema 1. Timestamps: `*_wall` ISO 8601 UTC text, `*_mono_ns` steady clock nanoseconds.
-// Grasp poses are base frame: position (m) and quaternion (w, x, y, z).
+// Schema 1 and its migrations (2: probe checksums; 3: pad coverage and the oracle's probes).
+// Timestamps: `*_wall` ISO 8601 UTC text, `*_mono_ns` steady clock nanoseconds. Grasp poses are
+// base frame: position (m) and quaternion (w, x, y, z).
 
 #include <string>
 #include <vector>
@@ -202,9 +203,41 @@ CREATE TABLE agreement(
   UNIQUE(trial_id, reference_trial_id, grasp_id));
 )SQL";
 
+// Schema 2: each probe row carries the FNV-1a 64 checksum of its values (see probeChecksum in
+// session_store_steps.cpp), verified on read; '' on rows written by schema 1 (not verifiable).
+inline const char* kSchemaV2 = R"SQL(
+ALTER TABLE probes ADD COLUMN checksum_fnv1a64 TEXT NOT NULL DEFAULT '';
+)SQL";
+
+// Schema 3: each pool grasp's expected pad coverage (0 on rows written by schema 2: not
+// recorded); the oracle participant's own probes of the whole pool (kept apart from the
+// conditions' probes: docs/tactile_model.md "Oracle"), one row per pool grasp with the figures
+// the oracle ranks by and the FNV-1a 64 checksum of those figures, verified on read.
+inline const char* kSchemaV3 = R"SQL(
+ALTER TABLE pool_grasps ADD COLUMN pad_coverage REAL NOT NULL DEFAULT 0;
+
+CREATE TABLE oracle_probes(
+  id INTEGER PRIMARY KEY,
+  trial_id INTEGER NOT NULL REFERENCES trials(id),
+  pool_id INTEGER NOT NULL,
+  grasp_id INTEGER NOT NULL,
+  ok INTEGER NOT NULL CHECK(ok IN (0, 1)),
+  fault TEXT NOT NULL,
+  entropy_bits REAL,
+  pad0_entropy_bits REAL,
+  pad1_entropy_bits REAL,
+  pad0_contact_taxels INTEGER NOT NULL,
+  pad1_contact_taxels INTEGER NOT NULL,
+  contact_area_m2 REAL NOT NULL,
+  checksum_fnv1a64 TEXT NOT NULL,
+  UNIQUE(pool_id, grasp_id),
+  FOREIGN KEY(pool_id, grasp_id) REFERENCES pool_grasps(pool_id, grasp_id));
+CREATE INDEX oracle_probes_by_trial ON oracle_probes(trial_id, pool_id);
+)SQL";
+
 // migrations[k] takes a database from schema k to k + 1 (0 = empty file).
 inline const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> all{kSchemaV1};
+  static const std::vector<const char*> all{kSchemaV1, kSchemaV2, kSchemaV3};
   return all;
 }
 

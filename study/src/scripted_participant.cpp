@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
+#include "palpate/study/oracle_participant.h"
 
 namespace palpate::study {
 
@@ -140,16 +142,7 @@ PickFileParticipant::PickFileParticipant(const std::string& path, std::string pa
     }
     std::vector<int> ids;
     std::string tok;
-    while (ls >> tok) {
-      try {
-        std::size_t used = 0;
-        const int id = std::stoi(tok, &used);
-        if (used != tok.size()) throw std::invalid_argument(tok);
-        ids.push_back(id);
-      } catch (const std::exception&) {
-        throw Error(path + ":" + std::to_string(number) + ": '" + tok + "' is not a grasp id");
-      }
-    }
+    while (ls >> tok) ids.push_back(parseGraspId(tok, path + ":" + std::to_string(number)));
     picks_[{who, object, trial}] = ids;
   }
 }
@@ -175,13 +168,23 @@ SubjectAction PickFileParticipant::next(const SubjectView& view) {
 }
 
 std::unique_ptr<Subject> makeScriptedSubject(const std::string& spec,
-                                             const std::string& participant) {
+                                             const std::string& participant,
+                                             const ScriptedContext& context) {
   const std::string prefix = "scripted:";
   if (spec.rfind(prefix, 0) != 0 || spec.size() == prefix.size()) {
-    throw Error("participant '" + spec + "': use scripted:policy or scripted:PICK_FILE");
+    throw Error("participant '" + spec +
+                "': use scripted:policy, scripted:oracle or scripted:PICK_FILE");
   }
   const std::string what = spec.substr(prefix.size());
   if (what == "policy") return std::make_unique<PolicyParticipant>();
+  if (what == "oracle") {
+    if (!context.store || !context.backend) {
+      throw Error(
+          "participant 'scripted:oracle' needs the study's store and the simulated "
+          "robot; run it with 'palpate study run --backend sim'");
+    }
+    return std::make_unique<OracleParticipant>(*context.store, *context.backend);
+  }
   return std::make_unique<PickFileParticipant>(what, participant);
 }
 

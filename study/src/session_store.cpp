@@ -90,8 +90,12 @@ const char* toString(SubjectEventKind kind) {
       return "deselect";
     case SubjectEventKind::kUndo:
       return "undo";
+    case SubjectEventKind::kRedo:
+      return "redo";
     case SubjectEventKind::kViewChange:
       return "view_change";
+    case SubjectEventKind::kConfirm:
+      return "confirm";
   }
   return "unknown";
 }
@@ -262,6 +266,43 @@ void insertStudy(SQLite::Database& db, const StudyDefinition& def) {
   }
 }
 
+// The study's write lock (STORE/study.lock, flock), holding the owner's pid for the message.
+class StudyLock {
+ public:
+  StudyLock(const std::string& dir, const char* doing) {
+    const std::string path = (fs::path(dir) / "study.lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error("cannot open the study lock '" + path + "': " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {0};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      throw Error("study '" + dir + "' is " + doing + " in another palpate process" +
+                  (n > 0 ? std::string(" (pid ") + std::string(buf, n) + ")" : std::string()) +
+                  "; wait for it or close it, then use 'palpate study resume'. Nothing was "
+                  "changed");
+    }
+    const std::string pid = std::to_string(::getpid());
+    if (::ftruncate(fd_, 0) == 0) {
+      [[maybe_unused]] const ssize_t w = ::pwrite(fd_, pid.data(), pid.size(), 0);
+    }
+  }
+  ~StudyLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  StudyLock(const StudyLock&) = delete;
+  StudyLock& operator=(const StudyLock&) = delete;
+  int release() {  // hands the locked descriptor over
+    const int fd = fd_;
+    fd_ = -1;
+    return fd;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace
 
 void SessionStore::create(const std::string& dir, const StudyDefinition& def) {
@@ -276,6 +317,14 @@ void SessionStore::create(const std::string& dir, const StudyDefinition& def) {
   if (ec) {
     throw Error("cannot create the study folder '" + dir + "': " + ec.message() +
                 "; choose a writable --store");
+  }
+  // One creator at a time: two processes creating the same store would build the same temporary
+  // file under each other's feet (SQLite then reports a "disk I/O error").
+  StudyLock lock(dir, "being created");
+  if (exists(dir)) {
+    throw Error("a study store exists already in '" + dir +
+                "' (another palpate process created it just now); use 'palpate study resume' to "
+                "continue it, or choose another --store");
   }
   // Built under a temporary name and renamed when complete: a crash during creation leaves no
   // half-made study.sqlite that would later be taken for a study.
@@ -329,6 +378,7 @@ SessionStore::SessionStore(const std::string& dir, const StoreOptions& options)
                 "); create it with 'palpate study new STUDY.yaml'");
   }
   // 1. Look before touching: read-only connection, no journal mode change.
+  std::int64_t recorded_clouds = 0;
   try {
     SQLite::Database probe(path, SQLite::OPEN_READONLY);
     probe.setBusyTimeout(options.busy_timeout_ms);
@@ -343,8 +393,36 @@ SessionStore::SessionStore(const std::string& dir, const StoreOptions& options)
                   ", newer than this palpate understands (" + std::to_string(kSchemaVersion) +
                   "); use the newer palpate that wrote it. Nothing was changed");
     }
+    schema_ = version;
+    // A damaged page fails here, naming the file, instead of in the middle of a step.
+    SQLite::Statement check(probe, "PRAGMA quick_check");
+    std::string problems;
+    int shown = 0;
+    while (check.executeStep() && shown < 3) {
+      const std::string line = check.getColumn(0).getString();
+      if (line == "ok") break;
+      problems += (shown++ ? "; " : "") + line;
+    }
+    if (!problems.empty()) {
+      throw Error("study database '" + path + "' is damaged (SQLite quick_check: " + problems +
+                  "); restore the store folder from a backup (study.sqlite with its -wal file, "
+                  "copied while no palpate runs). Nothing was changed");
+    }
+    recorded_clouds = probe.execAndGet("SELECT COUNT(*) FROM clouds").getInt64();
   } catch (const SQLite::Exception& e) {
     rethrowSqlite(e, path, "opening");
+  }
+  const fs::path clouds = fs::path(dir) / "clouds";
+  std::error_code cec;
+  if (!fs::is_directory(clouds, cec)) {
+    if (recorded_clouds > 0) {
+      throw Error("study store '" + dir + "': its clouds/ folder is missing, and " +
+                  std::to_string(recorded_clouds) +
+                  " recorded capture(s) were kept there; restore the folder from a backup of "
+                  "the store (or redo those captures with 'palpate study redo-capture'). Nothing "
+                  "was changed");
+    }
+    if (!options.read_only) fs::create_directories(clouds, cec);  // nothing was in it
   }
   if (options.read_only) {
     try {
@@ -357,24 +435,7 @@ SessionStore::SessionStore(const std::string& dir, const StoreOptions& options)
   }
   checkWritable();
   // 2. One writer per study: two protocol engines on one study would interleave trials.
-  const std::string lock_path = (fs::path(dir) / "study.lock").string();
-  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) {
-    throw Error("cannot open the study lock '" + lock_path + "': " + std::strerror(errno));
-  }
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    char buf[32] = {0};
-    const ssize_t n = ::pread(lock_fd_, buf, sizeof buf - 1, 0);
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    throw Error("study '" + dir + "' is open in another palpate process" +
-                (n > 0 ? std::string(" (pid ") + std::string(buf, n) + ")" : std::string()) +
-                "; close it first. Nothing was changed");
-  }
-  const std::string pid = std::to_string(::getpid());
-  if (::ftruncate(lock_fd_, 0) == 0) {
-    [[maybe_unused]] const ssize_t w = ::pwrite(lock_fd_, pid.data(), pid.size(), 0);
-  }
+  lock_fd_ = StudyLock(dir, "open").release();
   try {
     db_ = std::make_unique<SQLite::Database>(path, SQLite::OPEN_READWRITE);
     configure(*db_, options.busy_timeout_ms);
@@ -390,6 +451,7 @@ SessionStore::SessionStore(const std::string& dir, const StoreOptions& options)
         db_->exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
       }
       tx.commit();
+      schema_ = kSchemaVersion;
     }
     if (options.max_page_count > 0) {
       db_->exec("PRAGMA max_page_count = " + std::to_string(options.max_page_count));
@@ -440,9 +502,19 @@ StudyDefinition SessionStore::definition() const {
 std::int64_t SessionStore::beginSession(const std::string& backend,
                                         const nlohmann::json& backend_provenance,
                                         const std::string& command) {
-  const std::string path = databasePath(dir_);
-  try {
-    SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  detail::inTransaction(*db_, databasePath(dir_), "starting a session", [&] {
+    SQLite::Statement earlier(*db_,
+                              "SELECT backend, COUNT(*) FROM sessions WHERE backend != ? GROUP BY "
+                              "backend ORDER BY MIN(id) LIMIT 1");
+    earlier.bind(1, backend);
+    if (earlier.executeStep()) {
+      const std::string other = earlier.getColumn(0).getString();
+      throw Error("study store '" + dir_ + "' was run with the '" + other + "' backend (" +
+                  std::to_string(earlier.getColumn(1).getInt64()) +
+                  " session(s)); continuing it with '" + backend +
+                  "' would mix their rows in one report. Resume with --backend " + other +
+                  ", or start a new study with another --store. Nothing was changed");
+    }
     SQLite::Statement s(*db_,
                         "INSERT INTO sessions(study_id, software_version, git_revision, backend, "
                         "backend_provenance_json, seed, pilot, method_params_json, command, pid, "
@@ -458,11 +530,24 @@ std::int64_t SessionStore::beginSession(const std::string& backend,
     s.bind(8, static_cast<std::int64_t>(detail::monotonicNowNs()));
     s.exec();
     session_id_ = db_->getLastInsertRowid();
-    tx.commit();
-  } catch (const SQLite::Exception& e) {
-    rethrowSqlite(e, path, "starting a session");
-  }
+  });
   return session_id_;
+}
+
+std::string SessionStore::title() const {
+  return db_->execAndGet("SELECT title FROM studies WHERE id = 1").getString();
+}
+
+int SessionStore::trialsPerObject() const {
+  return db_->execAndGet("SELECT trials_per_object FROM studies WHERE id = 1").getInt();
+}
+
+std::size_t SessionStore::sessionCount() const {
+  return static_cast<std::size_t>(db_->execAndGet("SELECT COUNT(*) FROM sessions").getInt64());
+}
+
+SqlTable detail::StoreSql::query(const SessionStore& store, const std::string& sql) {
+  return store.query(sql);
 }
 
 SqlTable SessionStore::query(const std::string& sql) const {
@@ -529,8 +614,52 @@ std::string SessionStore::dump(const std::vector<std::string>& skip_tables,
   return os.str();
 }
 
+void SessionStore::checkpoint() {
+  // TRUNCATE: the committed pages go into study.sqlite and the WAL is emptied, so losing the -wal
+  // file (a kill -9 followed by a careless copy, a crash of the file system) loses no finished
+  // trial. A reader in the middle of a read can keep it from completing; the data then stays in
+  // the WAL, where it is still safe as long as the WAL is.
+  try {
+    db_->exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  } catch (const SQLite::Exception& e) {
+    rethrowSqlite(e, databasePath(dir_), "checkpointing the finished trial");
+  }
+}
+
 std::string SessionStore::integrityCheck() const {
   return db_->execAndGet("PRAGMA integrity_check").getString();
+}
+
+std::string SessionStore::verifiedCaptureFile(std::int64_t trial_id,
+                                              const StoredCapture& capture) const {
+  std::error_code ec;
+  if (!fs::is_regular_file(capture.file, ec)) {
+    throw Error("the capture of trial " + std::to_string(trial_id) + " ('" + capture.file +
+                "') is missing; restore the store's clouds/ folder from a backup, or redo the "
+                "capture ('palpate study redo-capture')");
+  }
+  const std::string sum = detail::fileChecksum(capture.file);
+  if (sum != capture.checksum) {
+    throw Error("the capture file '" + capture.file + "' does not match its checksum (" + sum +
+                " vs " + capture.checksum +
+                " recorded); it was changed or damaged. Restore it from a backup of the store, or "
+                "redo the capture of trial " +
+                std::to_string(trial_id) + " ('palpate study redo-capture')");
+  }
+  return capture.file;
+}
+
+std::vector<std::string> SessionStore::verifyRecords() const {
+  std::vector<std::string> problems;
+  for (const TrialRow& t : trials()) {
+    try {
+      if (const auto c = currentCapture(t.id)) verifiedCaptureFile(t.id, *c);
+      probes(t.id);
+    } catch (const Error& e) {
+      problems.push_back(e.what());
+    }
+  }
+  return problems;
 }
 
 std::vector<int> replayPicks(const std::vector<std::pair<SubjectEventKind, int>>& events) {

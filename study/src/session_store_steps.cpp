@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <set>
 
 #include <SQLiteCpp/SQLiteCpp.h>
@@ -22,7 +24,7 @@ namespace palpate::study {
 namespace fs = std::filesystem;
 using detail::rethrowSqlite;
 
-namespace {
+namespace detail {
 
 void inTransaction(SQLite::Database& db, const std::string& path, const std::string& doing,
                    const std::function<void()>& body) {
@@ -35,12 +37,11 @@ void inTransaction(SQLite::Database& db, const std::string& path, const std::str
   }
 }
 
-// NaN (a missing value) is stored as NULL; SQLite would do it anyway, this makes it explicit.
-void bindReal(SQLite::Statement& s, int i, double v) {
+void bindReal(SQLite::Statement& s, int index, double v) {
   if (std::isfinite(v)) {
-    s.bind(i, v);
+    s.bind(index, v);
   } else {
-    s.bind(i);
+    s.bind(index);
   }
 }
 
@@ -48,9 +49,18 @@ double realOrNaN(const SQLite::Column& c) {
   return c.isNull() ? std::numeric_limits<double>::quiet_NaN() : c.getDouble();
 }
 
+}  // namespace detail
+
+using detail::bindReal;
+using detail::inTransaction;
+using detail::realOrNaN;
+
+namespace {
+
 std::string matrixBlob(const Eigen::MatrixXd& m) {
-  PALPATE_CHECK(m.rows() == PadRecord::kRows && m.cols() == PadRecord::kCols,
-                "pressure image must be " << PadRecord::kRows << "x" << PadRecord::kCols);
+  const PadGeometry g;
+  PALPATE_CHECK(m.rows() == g.rows && m.cols() == g.cols,
+                "pressure image must be " << g.rows << "x" << g.cols);
   std::string out(sizeof(double) * m.size(), '\0');
   std::size_t k = 0;
   for (int r = 0; r < m.rows(); ++r) {  // row-major, little-endian IEEE doubles (x86-64)
@@ -64,7 +74,7 @@ std::string matrixBlob(const Eigen::MatrixXd& m) {
 }
 
 Eigen::MatrixXd blobMatrix(const SQLite::Column& c) {
-  Eigen::MatrixXd m(PadRecord::kRows, PadRecord::kCols);
+  Eigen::MatrixXd m(PadGeometry{}.rows, PadGeometry{}.cols);
   const std::size_t expected = sizeof(double) * m.size();
   if (static_cast<std::size_t>(c.getBytes()) != expected) {
     throw Error("study database: a stored pressure image has the wrong size");
@@ -94,6 +104,25 @@ std::vector<Eigen::Vector3d> blobPoints(const SQLite::Column& c) {
   std::vector<Eigen::Vector3d> pts(bytes / (3 * sizeof(double)));
   if (bytes) std::memcpy(pts.data()->data(), c.getBlob(), bytes);
   return pts;
+}
+
+// FNV-1a 64 over everything a probe row records, in column order; a changed byte anywhere in
+// the row (a damaged page, a hand edit) no longer matches.
+std::string probeChecksum(int grasp_id, bool ok, const std::string& fault,
+                          const std::string& fault_step, double width_m,
+                          const std::array<const std::string*, 4>& blobs) {
+  std::uint64_t h = detail::fnv1a64(&grasp_id, sizeof grasp_id);
+  const unsigned char ok_byte = ok ? 1 : 0;
+  h = detail::fnv1a64(&ok_byte, 1, h);
+  h = detail::fnv1a64Sized(fault, h);
+  h = detail::fnv1a64Sized(fault_step, h);
+  h = detail::fnv1a64Real(width_m, h);
+  for (const std::string* blob : blobs) h = detail::fnv1a64Sized(*blob, h);
+  return detail::hex64(h);
+}
+
+std::string columnBytes(const SQLite::Column& c) {
+  return std::string(static_cast<const char*>(c.getBlob()), static_cast<std::size_t>(c.getBytes()));
 }
 
 }  // namespace
@@ -270,7 +299,7 @@ std::int64_t SessionStore::commitPool(std::int64_t trial_id, std::int64_t cloud_
     pool_id = db_->getLastInsertRowid();
     SQLite::Statement g(*db_,
                         "INSERT INTO pool_grasps VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                        "?)");
+                        "?, ?)");
     for (const Grasp& grasp : pool.grasps) {
       const Eigen::Vector3d p = grasp.position();
       const Eigen::Quaterniond q = grasp.quaternion().normalized();
@@ -290,6 +319,7 @@ std::int64_t SessionStore::commitPool(std::int64_t trial_id, std::int64_t cloud_
       g.bind(i++, grasp.scores.approach_angle);
       g.bind(i++, grasp.scores.config_distance);
       g.bind(i++, grasp.reachable ? 1 : 0);
+      g.bind(i++, grasp.scores.pad_coverage);
       g.exec();
       g.reset();
     }
@@ -345,6 +375,11 @@ void SessionStore::commitSelections(std::int64_t trial_id, std::int64_t pool_id,
 
 void SessionStore::addSubjectEvent(std::int64_t trial_id, SubjectEventKind kind, int grasp_id,
                                    const nlohmann::json& payload) {
+  if (kind == SubjectEventKind::kRedo || kind == SubjectEventKind::kConfirm) {
+    throw InternalError(std::string("addSubjectEvent: '") + toString(kind) +
+                        "' is not stored as such; record the re-applied select / deselect, or "
+                        "call confirmHuman");
+  }
   inTransaction(*db_, databasePath(dir_), std::string("recording '") + toString(kind) + "'",
                 [&] { insertEvent(trial_id, toString(kind), grasp_id, payload); });
 }
@@ -403,7 +438,8 @@ void SessionStore::commitProbe(std::int64_t trial_id, const ProbeResult& probe) 
     SQLite::Statement s(*db_,
                         "INSERT INTO probes(trial_id, pool_id, grasp_id, ok, fault, fault_step, "
                         "width_m, pad0_pressure_kpa, pad1_pressure_kpa, pad0_contacts, "
-                        "pad1_contacts) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                        "pad1_contacts, checksum_fnv1a64) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                        "?)");
     s.bind(1, static_cast<std::int64_t>(trial_id));
     s.bind(2, static_cast<std::int64_t>(*pool_id));
     s.bind(3, probe.grasp_id);
@@ -419,6 +455,8 @@ void SessionStore::commitProbe(std::int64_t trial_id, const ProbeResult& probe) 
     s.bind(9, p1.data(), static_cast<int>(p1.size()));
     s.bind(10, c0.data(), static_cast<int>(c0.size()));
     s.bind(11, c1.data(), static_cast<int>(c1.size()));
+    s.bind(12, probeChecksum(probe.grasp_id, probe.ok, probe.fault, probe.fault_step, probe.width_m,
+                             {&p0, &p1, &c0, &c1}));
     s.exec();
     const std::int64_t probe_id = db_->getLastInsertRowid();
     insertEvent(trial_id, "probe", probe.grasp_id, {{"probe_id", probe_id}, {"ok", probe.ok}});
@@ -490,6 +528,7 @@ void SessionStore::commitMetrics(std::int64_t trial_id, const std::vector<Metric
                 {{"rows", metrics.size()}, {"agreement_rows", agreement.size()}});
     insertEvent(trial_id, "trial_done", -1, {});
   });
+  checkpoint();
 }
 
 void SessionStore::pauseTrial(std::int64_t trial_id, const std::string& reason) {
@@ -546,6 +585,7 @@ void SessionStore::skipTrial(std::int64_t trial_id, const std::string& reason) {
     s.exec();
     insertEvent(trial_id, "skip", -1, {{"reason", reason}, {"step", toString(t.step)}});
   });
+  checkpoint();
 }
 
 void SessionStore::recordFault(std::int64_t trial_id, const std::string& fault) {
@@ -604,6 +644,8 @@ GraspPool SessionStore::pool(std::int64_t pool_id) const {
     g.scores.approach_angle = s.getColumn(12).getDouble();
     g.scores.config_distance = s.getColumn(13).getDouble();
     g.reachable = s.getColumn(14).getInt() != 0;
+    // Schema 2 rows (a store opened read-only is not migrated) have no pad coverage: 0.
+    g.scores.pad_coverage = s.getColumnCount() > 15 ? s.getColumn(15).getDouble() : 0.0;
     g.source = GraspSource::kPool;
     pool.grasps.push_back(g);
   }
@@ -654,16 +696,55 @@ std::vector<std::pair<SubjectEventKind, int>> SessionStore::subjectEvents(
   return out;
 }
 
+std::vector<EventRow> SessionStore::events(const std::string& kind, std::int64_t trial_id) const {
+  SQLite::Statement s(*db_,
+                      "SELECT id, COALESCE(trial_id, 0), kind, COALESCE(grasp_id, -1), "
+                      "payload_json FROM events WHERE kind = ?1 AND (?2 = 0 OR trial_id = ?2) "
+                      "ORDER BY id");
+  s.bind(1, kind);
+  s.bind(2, static_cast<std::int64_t>(trial_id));
+  std::vector<EventRow> out;
+  while (s.executeStep()) {
+    EventRow e;
+    e.id = s.getColumn(0).getInt64();
+    e.trial_id = s.getColumn(1).getInt64();
+    e.kind = s.getColumn(2).getString();
+    e.grasp_id = s.getColumn(3).getInt();
+    const SQLite::Column payload = s.getColumn(4);
+    if (!payload.isNull()) e.payload = nlohmann::json::parse(payload.getString());
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 std::vector<ProbeResult> SessionStore::probes(std::int64_t trial_id) const {
   std::vector<ProbeResult> out;
   const auto pool_id = currentPoolId(trial_id);
   if (!pool_id) return out;
-  SQLite::Statement s(*db_,
-                      "SELECT grasp_id, ok, fault, fault_step, width_m, pad0_pressure_kpa, "
-                      "pad1_pressure_kpa, pad0_contacts, pad1_contacts FROM probes WHERE "
-                      "pool_id = ? ORDER BY id");
+  // Schema 1 rows (a store opened read-only is not migrated) have no checksum.
+  SQLite::Statement s(*db_, std::string("SELECT grasp_id, ok, fault, fault_step, width_m, "
+                                        "pad0_pressure_kpa, pad1_pressure_kpa, pad0_contacts, "
+                                        "pad1_contacts, ") +
+                                (schema_ >= 2 ? "checksum_fnv1a64" : "''") +
+                                " FROM probes WHERE pool_id = ? ORDER BY id");
   s.bind(1, static_cast<std::int64_t>(*pool_id));
   while (s.executeStep()) {
+    const std::string stored = s.getColumn(9).getString();
+    if (!stored.empty()) {
+      const std::string b0 = columnBytes(s.getColumn(5)), b1 = columnBytes(s.getColumn(6)),
+                        b2 = columnBytes(s.getColumn(7)), b3 = columnBytes(s.getColumn(8));
+      const std::string sum = probeChecksum(s.getColumn(0).getInt(), s.getColumn(1).getInt() != 0,
+                                            s.getColumn(2).getString(), s.getColumn(3).getString(),
+                                            realOrNaN(s.getColumn(4)), {&b0, &b1, &b2, &b3});
+      if (sum != stored) {
+        throw Error("study database '" + databasePath(dir_) + "': the stored probe of grasp " +
+                    std::to_string(s.getColumn(0).getInt()) + " in trial " +
+                    std::to_string(trial_id) + " does not match its checksum (" + sum + " vs " +
+                    stored +
+                    " recorded): the row was changed or damaged. Restore the store from a "
+                    "backup; do not write to it");
+      }
+    }
     ProbeResult p;
     p.grasp_id = s.getColumn(0).getInt();
     p.ok = s.getColumn(1).getInt() != 0;

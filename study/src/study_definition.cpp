@@ -9,9 +9,12 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include "palpate/core/error.h"
+#include "palpate/core/method_params.h"
+#include "palpate/study/camera_settings.h"
 #include "study_util.h"
 
 namespace palpate::study {
@@ -125,6 +128,45 @@ class Checker {
   std::string path_;
 };
 
+// Limits of a study file's YAML (docs/robustness.md): a study file is a few levels deep and its
+// anchors are shorthands, so the tree a reader walks, aliases expanded, stays near the size of the
+// text. An alias bomb (each level aliasing the previous one several times) would expand
+// exponentially in every later walk, so the expanded size is bounded by the text's length.
+constexpr int kMaxDepth = 32;
+std::size_t expandedNodeLimit(const std::string& text) { return 4096 + 16 * text.size(); }
+
+// Walks the whole tree once, aliases expanded, before anything else reads it: refuses a tree
+// deeper than kMaxDepth, larger than `limit` nodes, or a mapping with a key given twice (YAML
+// forbids it; yaml-cpp would silently use the first).
+void checkTree(const Checker& c, const YAML::Node& node, const std::string& field, int depth,
+               std::size_t& visited, std::size_t limit) {
+  if (++visited > limit) {
+    c.fail(node, field.empty() ? "(top level)" : field,
+           "the file expands to more than " + std::to_string(limit) +
+               " YAML nodes (aliases '*name' repeated inside each other?); a study file of " +
+               "this length holds at most that many: write the values out instead of nesting " +
+               "aliases");
+  }
+  if (depth > kMaxDepth) {
+    c.fail(node, field.empty() ? "(top level)" : field,
+           "nested more than " + std::to_string(kMaxDepth) +
+               " levels deep; a study file needs a few (see resources/studies/sample_study.yaml)");
+  }
+  if (node.IsSequence()) {
+    for (const auto& item : node) checkTree(c, item, field, depth + 1, visited, limit);
+  } else if (node.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : node) {
+      const std::string key = c.keyName(kv.first, field);
+      const std::string child = field.empty() ? key : field + "." + key;
+      if (!keys.insert(key).second) {
+        c.fail(kv.first, child, "the key is given twice in one mapping; keep one of them");
+      }
+      checkTree(c, kv.second, child, depth + 1, visited, limit);
+    }
+  }
+}
+
 nlohmann::json yamlToJson(const Checker& c, const YAML::Node& node, const std::string& field) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
@@ -209,7 +251,17 @@ ObjectSpec parseObject(const Checker& c, const YAML::Node& node, std::size_t i) 
   if (o.name.empty()) c.fail(node["name"], where + ".name", "must not be empty");
   o.abbreviation =
       node["abbreviation"] ? c.text(node["abbreviation"], where + ".abbreviation") : o.name;
-  if (node["mesh"]) o.mesh = c.existingFile(node["mesh"], where + ".mesh", "mesh");
+  if (node["mesh"]) {
+    o.mesh = c.existingFile(node["mesh"], where + ".mesh", "mesh");
+    std::string ext = fs::path(o.mesh).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (ext != ".ply" && ext != ".obj") {
+      c.fail(node["mesh"], where + ".mesh",
+             "'" + c.text(node["mesh"], where + ".mesh") +
+                 "' is not a mesh file: give a .ply or .obj triangle mesh");
+    }
+  }
   if (node["capture"]) {
     const std::string cap = c.text(node["capture"], where + ".capture");
     if (cap == "sim" || cap == "camera") {
@@ -277,19 +329,72 @@ ParticipantSpec parseParticipant(const Checker& c, const YAML::Node& node, std::
   return p;
 }
 
+// The byte offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no overlong
+// forms, no surrogates, nothing above U+10FFFF), or npos. The definition is stored and exported as
+// JSON, which holds UTF-8 only, so a file in another encoding is refused here with its position.
+std::size_t firstInvalidUtf8(const std::string& text) {
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char b = s[i];
+    std::size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (b < 0x80) {
+      ++i;
+      continue;
+    } else if (b >= 0xC2 && b <= 0xDF) {
+      len = 2;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      len = 3;
+      if (b == 0xE0) lo = 0xA0;  // overlong
+      if (b == 0xED) hi = 0x9F;  // surrogates
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      len = 4;
+      if (b == 0xF0) lo = 0x90;  // overlong
+      if (b == 0xF4) hi = 0x8F;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + len > n || s[i + 1] < lo || s[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k) {
+      if (s[i + k] < 0x80 || s[i + k] > 0xBF) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 StudyDefinition parseStudyDefinition(const std::string& text, const std::string& path) {
   const Checker c(path);
+  if (const std::size_t bad = firstInvalidUtf8(text); bad != std::string::npos) {
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + bad, '\n'));
+    const std::size_t newline = bad == 0 ? std::string::npos : text.rfind('\n', bad - 1);
+    const std::size_t column = newline == std::string::npos ? bad + 1 : bad - newline;
+    throw Error(path + ":" + std::to_string(line) + ": byte " + std::to_string(bad) + " (column " +
+                std::to_string(column) +
+                ") is not UTF-8 text; a study file must be UTF-8: save it as UTF-8 in your editor "
+                "(e.g. iconv -f latin1 -t utf-8) or remove the stray byte");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": nested more than " +
+                std::to_string(e.depth() - 1) +
+                " levels deep (YAML's limit); a study file needs a few levels (see "
+                "resources/studies/sample_study.yaml)");
   } catch (const YAML::ParserException& e) {
     throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) c.fail(root, "(top level)", "a study file is a YAML mapping");
+  std::size_t visited = 0;
+  checkTree(c, root, "", 0, visited, expandedNodeLimit(text));
   c.onlyKeys(root, "",
-             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "hand",
+             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera", "hand",
               "trials_per_object", "pose_randomization", "counterbalance", "conditions", "objects",
               "participants", "method"});
   StudyDefinition def;
@@ -325,6 +430,29 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
     if (!root["backend_params"].IsMap())
       c.fail(root["backend_params"], "backend_params", "expected a mapping");
     def.backend_params = yamlToJson(c, root["backend_params"], "backend_params");
+  }
+  if (root["camera"]) {
+    if (!root["camera"].IsMap()) c.fail(root["camera"], "camera", "expected a mapping (host, ...)");
+    def.camera = yamlToJson(c, root["camera"], "camera");
+    try {
+      cameraSettings(def.camera, def.source_path);
+    } catch (const Error& e) {
+      // "field 'camera.KEY': ..." with the line of that key when there is one.
+      std::string msg = e.what();
+      const std::string prefix = "field '";
+      std::string field = "camera";
+      if (msg.rfind(prefix, 0) == 0) {
+        const auto end = msg.find("': ");
+        field = msg.substr(prefix.size(), end - prefix.size());
+        msg = msg.substr(end + 3);
+      }
+      const auto dot = field.find('.');
+      const YAML::Node key = dot == std::string::npos
+                                 ? root["camera"]
+                                 : root["camera"][field.substr(dot + 1, field.find('.', dot + 1) -
+                                                                            dot - 1)];
+      c.fail(key.IsDefined() ? key : root["camera"], field, msg);
+    }
   }
   if (root["hand"]) def.hand_geometry = c.existingFile(root["hand"], "hand", "hand geometry file");
   if (root["trials_per_object"]) {
@@ -376,6 +504,12 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   if (root["method"]) {
     if (!root["method"].IsMap()) c.fail(root["method"], "method", "expected a mapping");
     def.method = yamlToJson(c, root["method"], "method");
+  }
+  // Validated here, for every backend and for 'study new', not only when a sim run uses them.
+  try {
+    methodParamsFromJson(def.method);
+  } catch (const Error& e) {
+    c.fail(root["method"] ? root["method"] : root, "method", e.what());
   }
 
   const YAML::Node& objects = root["objects"];

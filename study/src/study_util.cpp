@@ -5,11 +5,13 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "palpate/core/error.h"
@@ -23,6 +25,17 @@ std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
     h *= 0x100000001b3ULL;
   }
   return h;
+}
+
+std::uint64_t fnv1a64Sized(const std::string& bytes, std::uint64_t h) {
+  const std::uint64_t n = bytes.size();
+  h = fnv1a64(&n, sizeof n, h);
+  return fnv1a64(bytes.data(), bytes.size(), h);
+}
+
+std::uint64_t fnv1a64Real(double value, std::uint64_t h) {
+  const double x = std::isfinite(value) ? value : std::numeric_limits<double>::quiet_NaN();
+  return fnv1a64(&x, sizeof x, h);
 }
 
 std::string hex64(std::uint64_t value) {

@@ -11,6 +11,11 @@ namespace palpate::study::detail {
 // against corruption and mix-ups, not a cryptographic hash.
 std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h = 0xcbf29ce484222325ULL);
 std::string hex64(std::uint64_t value);
+// Row checksums: a text or blob as its length (uint64) then its bytes, so that adjacent fields
+// cannot trade bytes; a real with every non-finite value as the one quiet NaN (the store keeps
+// NaN as NULL and reads it back as that NaN).
+std::uint64_t fnv1a64Sized(const std::string& bytes, std::uint64_t h);
+std::uint64_t fnv1a64Real(double value, std::uint64_t h);
 std::string fileChecksum(const std::string& path);  // throws palpate::Error when unreadable
 
 // Wall clock as ISO 8601 UTC with milliseconds ("2026-12-12T07:28:30.123Z").

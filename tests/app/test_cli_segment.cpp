@@ -6,12 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "temp_dir.h"
 
 namespace {
 
 using palpate::testing::CliResult;
 using palpate::testing::readJsonFile;
 using palpate::testing::runCli;
+using palpate::testing::TempDir;
 
 TEST(Cli, VersionAndHelp) {
   const CliResult v = runCli("--version");
@@ -23,7 +25,8 @@ TEST(Cli, VersionAndHelp) {
 }
 
 TEST(CliSegment, MugSceneWritesTheStableSummary) {
-  const std::string out = ::testing::TempDir() + "cli_segment_mug";
+  const TempDir tmp;
+  const std::string out = tmp / "cli_segment_mug";
   const CliResult r = runCli("segment " + std::string(PALPATE_SAMPLES) +
                     "/scenes/pcl/table_scene_mug_stereo_textured.pcd --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -48,7 +51,8 @@ TEST(CliSegment, MugSceneWritesTheStableSummary) {
 
 TEST(CliSegment, SeveralScenesGiveATable) {
   const std::string samples = PALPATE_SAMPLES;
-  const std::string out = ::testing::TempDir() + "cli_segment_many";
+  const TempDir tmp;
+  const std::string out = tmp / "cli_segment_many";
   const CliResult r = runCli("segment " + samples + "/scenes/realsense/mustard.pcd " + samples +
                     "/scenes/realsense/red_mug.pcd --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -58,14 +62,15 @@ TEST(CliSegment, SeveralScenesGiveATable) {
 }
 
 TEST(CliSegment, BadInputExitsNonZeroWithTheFileAndTheRemedy) {
-  const std::string bad = ::testing::TempDir() + "cli_not_a_cloud.pcd";
+  const TempDir tmp;
+  const std::string bad = tmp / "cli_not_a_cloud.pcd";
   std::ofstream(bad) << "hello";
-  const CliResult r = runCli("segment " + bad + " --out " + ::testing::TempDir() + "cli_bad");
+  const CliResult r = runCli("segment " + bad + " --out " + tmp / "cli_bad");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("not a PCD file"), std::string::npos) << r.output;
   const CliResult units = runCli("segment " + std::string(PALPATE_SAMPLES) +
-                        "/scenes/realsense/mustard.pcd --units inches --out /tmp/x");
+                                 "/scenes/realsense/mustard.pcd --units inches --out " + tmp / "x");
   EXPECT_EQ(units.code, 2);
   EXPECT_NE(units.output.find("use m or mm"), std::string::npos) << units.output;
   const CliResult missing = runCli("segment");

@@ -11,6 +11,7 @@
 
 #include "cli_runner.h"
 #include "palpate/core/grasp_pool_io.h"
+#include "temp_dir.h"
 
 namespace palpate {
 namespace {
@@ -18,15 +19,15 @@ namespace {
 namespace fs = std::filesystem;
 using testing::readJsonFile;
 using testing::runCli;
+using testing::TempDir;
 
 // Cheap pool settings: the pipeline is what is tested here, not the pool's size.
 const std::string kFast = " --samples 150 --min 0 --max 80 --no-table";
 
 // A folder of three clouds (sorted: broken.ply, krylon.pcd, nested/milk_color.pcd) and a file
 // that is not a cloud.
-fs::path makeInput(const std::string& name) {
-  const fs::path root = fs::temp_directory_path() / ("palpate_batch_" + name);
-  fs::remove_all(root);
+fs::path makeInput(const TempDir& tmp) {
+  const fs::path root = tmp.fsPath();
   const fs::path in = root / "in";
   fs::create_directories(in / "nested");
   fs::copy_file(fs::path(PALPATE_TEST_DATA) / "krylon.pcd", in / "krylon.pcd");
@@ -86,7 +87,8 @@ void expectCompleteOutputs(const fs::path& dir, const fs::path& input) {
 }
 
 TEST(BatchCommand, WritesEveryOutputReportsTheBadFileAndResumes) {
-  const fs::path root = makeInput("full");
+  const TempDir tmp;
+  const fs::path root = makeInput(tmp);
   const fs::path in = root / "in", out = root / "out";
   const auto first = runCli("batch " + in.string() + " --out " + out.string() + kFast);
   // The broken file fails; the batch goes on and exits 1 at the end.
@@ -146,7 +148,8 @@ TEST(BatchCommand, WritesEveryOutputReportsTheBadFileAndResumes) {
 }
 
 TEST(BatchCommand, ShardsPartitionTheSortedFilesExactly) {
-  const fs::path root = makeInput("shards");
+  const TempDir tmp;
+  const fs::path root = makeInput(tmp);
   const fs::path in = root / "in";
   const auto one =
       runCli("batch " + in.string() + " --out " + (root / "s1").string() + " --shard 1/2" + kFast);
@@ -173,8 +176,8 @@ TEST(BatchCommand, ShardsPartitionTheSortedFilesExactly) {
 }
 
 TEST(BatchCommand, RefusesBadShardsAndMissingFolders) {
-  const fs::path root = fs::temp_directory_path() / "palpate_batch_bad_args";
-  fs::remove_all(root);
+  const TempDir tmp;
+  const fs::path root = tmp.fsPath();
   fs::create_directories(root / "in");
   for (const char* shard : {"0/2", "3/2", "1/0", "two", "1/2/3"}) {
     const auto r = runCli("batch " + (root / "in").string() + " --out " + (root / "o").string() +
@@ -192,8 +195,8 @@ TEST(BatchCommand, RefusesBadShardsAndMissingFolders) {
 }
 
 TEST(BatchCommand, ScenesAreSegmentedAndTheirObjectProcessed) {
-  const fs::path root = fs::temp_directory_path() / "palpate_batch_scene";
-  fs::remove_all(root);
+  const TempDir tmp;
+  const fs::path root = tmp.fsPath();
   fs::create_directories(root / "in");
   fs::copy_file(fs::path(PALPATE_SAMPLES) / "scenes" / "realsense" / "red_mug.pcd",
                 root / "in" / "red_mug.pcd");
@@ -223,8 +226,8 @@ TEST(BatchCommand, ScenesAreSegmentedAndTheirObjectProcessed) {
 
 TEST(BatchCommand, ClashingStemsKeepTheirExtensions) {
   // x.pcd and x.ply would both write OUT/x: each keeps its extension instead (OUT/x_pcd, x_ply).
-  const fs::path root = fs::temp_directory_path() / "palpate_batch_clash";
-  fs::remove_all(root);
+  const TempDir tmp;
+  const fs::path root = tmp.fsPath();
   fs::create_directories(root / "in");
   fs::copy_file(fs::path(PALPATE_TEST_DATA) / "krylon.pcd", root / "in" / "x.pcd");
   fs::copy_file(fs::path(PALPATE_SAMPLES) / "objects" / "ycb" / "061_foam_brick.ply",

@@ -1,5 +1,6 @@
 // The method's commands chained as a user's script would: grasps -> select (tactile poses
 // computed from the object) -> compare, with their stable outputs and their errors.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -20,15 +22,10 @@ using ::testing::HasSubstr;
 
 class MethodChain : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("palpate_chain_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   static std::string krylon() { return std::string(PALPATE_TEST_DATA) + "/krylon.pcd"; }
-  fs::path dir_;
+  palpate::testing::TempDir tmp_;
+  fs::path dir_ = tmp_.fsPath();
 };
 
 TEST_F(MethodChain, GraspsSelectCompareOnKrylon) {
@@ -42,7 +39,7 @@ TEST_F(MethodChain, GraspsSelectCompareOnKrylon) {
   // --on-table moved the cloud; select must see the same frame: use the pool's own cloud.
   const std::string object = fs::exists(path("pool/object.pcd")) ? path("pool/object.pcd") : "";
   ASSERT_FALSE(object.empty()) << "grasps --on-table must write the cloud it planned on";
-  // With each pose's own radius (1-5 cm around a supervoxel's centroid, DESIGN.md) nothing on
+  // With each pose's own radius (1-5 cm around a supervoxel's centroid, docs/method.md) nothing on
   // the can matches: its grasps' origins lie between the pads, on the can's axis, 3 cm inside
   // the surface. The command says so and fails.
   const auto strict =
@@ -59,6 +56,26 @@ TEST_F(MethodChain, GraspsSelectCompareOnKrylon) {
   ASSERT_EQ(sel.at("grasp_ids").size(), n_a);
   for (const auto& id : sel["grasp_ids"]) EXPECT_TRUE(ids.count(id.get<int>())) << id;
   ASSERT_EQ(sel.at("grasps").size(), n_a);  // pool-style entries, for compare and probe
+  EXPECT_EQ(sel.at("n_a_before_cap").get<std::size_t>(), n_a);  // no cap by default
+
+  // The cap keeps at most --max-grasps of the set (a subset of it), and says how many it had.
+  ASSERT_GE(n_a, 2u);
+  const std::size_t cap = std::min<std::size_t>(20, n_a - 1);
+  const auto capped = runCli("select " + object + " --pool " + path("pool/pool.json") +
+                             " --radius 0.05 --max-grasps " + std::to_string(cap) + " --out " +
+                             path("capped"));
+  ASSERT_EQ(capped.code, 0) << capped.output;
+  const auto cj = readJsonFile(path("capped/selection.json"));
+  EXPECT_EQ(cj.at("n_a").get<std::size_t>(), cap);
+  EXPECT_EQ(cj.at("n_a_before_cap").get<std::size_t>(), n_a);
+  EXPECT_EQ(cj.at("params").at("max_grasps").get<std::size_t>(), cap);
+  std::set<int> all_ids;
+  for (const auto& id : sel["grasp_ids"]) all_ids.insert(id.get<int>());
+  for (const auto& id : cj["grasp_ids"]) EXPECT_TRUE(all_ids.count(id.get<int>())) << id;
+  const auto negative = runCli("select " + object + " --pool " + path("pool/pool.json") +
+                               " --max-grasps -3 --out " + path("neg"));
+  EXPECT_EQ(negative.code, 2) << negative.output;
+  EXPECT_THAT(negative.output, HasSubstr("--max-grasps"));
 
   // A "human" who picked the pool's first n_a grasps.
   nlohmann::json human = {{"grasps", nlohmann::json::array()}};

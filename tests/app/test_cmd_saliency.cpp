@@ -8,12 +8,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using palpate::testing::TempDir;
 
 int run(const std::string& args, std::string* out = nullptr) {
-  const std::string log = (fs::temp_directory_path() / "palpate_saliency_cli.log").string();
+  const TempDir tmp;
+  const std::string log = tmp / "palpate_saliency_cli.log";
   const int rc =
       std::system((std::string(PALPATE_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
   if (out) {
@@ -31,8 +35,8 @@ nlohmann::json readJson(const fs::path& p) {
 }
 
 TEST(SaliencyCommand, WritesMapsPosesAndTheStableSummaryKeys) {
-  const fs::path dir = fs::temp_directory_path() / "palpate_saliency_cli_milk";
-  fs::remove_all(dir);
+  const TempDir tmp;
+  const fs::path dir = tmp / "out";
   std::string out;
   ASSERT_EQ(
       run("saliency " + std::string(PALPATE_TEST_DATA) + "/milk_color.pcd --out " + dir.string(),
@@ -69,8 +73,8 @@ TEST(SaliencyCommand, WritesMapsPosesAndTheStableSummaryKeys) {
 }
 
 TEST(SaliencyCommand, SceneWithObjectIndexIsSegmentedFirst) {
-  const fs::path dir = fs::temp_directory_path() / "palpate_saliency_cli_mug";
-  fs::remove_all(dir);
+  const TempDir tmp;
+  const fs::path dir = tmp / "out";
   std::string out;
   ASSERT_EQ(run("saliency " + std::string(PALPATE_SAMPLES) +
                     "/scenes/realsense/red_mug.pcd --object 0 --out " + dir.string(),
@@ -82,8 +86,9 @@ TEST(SaliencyCommand, SceneWithObjectIndexIsSegmentedFirst) {
 }
 
 TEST(SaliencyCommand, FailsWithAMessageOnBadInput) {
-  const fs::path dir = fs::temp_directory_path() / "palpate_saliency_cli_bad";
-  const fs::path bad = fs::temp_directory_path() / "palpate_saliency_line.pcd";
+  const TempDir tmp;
+  const fs::path dir = tmp / "out";
+  const fs::path bad = tmp / "palpate_saliency_line.pcd";
   {
     std::ofstream f(bad);
     f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"

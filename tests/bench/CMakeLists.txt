@@ -7,6 +7,7 @@ foreach(_src ${_benches})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
   target_link_libraries(${_name} PRIVATE palpate::core palpate::hardware palpate::study
+                        palpate::hardware_sim palpate::study_sim
                         benchmark::benchmark)
   target_compile_definitions(${_name} PRIVATE
     PALPATE_TEST_DATA="${PALPATE_TEST_DATA}" PALPATE_SAMPLES="${PALPATE_SAMPLES}")

@@ -1,4 +1,4 @@
-// Grasp pool speed (DESIGN.md "Budgets"): GPD's krylon.pcd with 500 samples x 8 orientations on
+// Grasp pool speed (docs/method.md "Budgets"): GPD's krylon.pcd with 500 samples x 8 orientations on
 // 2 threads (budget 0.2 s with all checks; GPD's candidate stage took 1.18 s here), every bundled
 // object, and 10k / 40k / 160k points with the growth exponent.
 //

@@ -8,8 +8,8 @@
 #include "palpate/core/cloud_io.h"
 #include "palpate/hardware/kinematics.h"
 #include "palpate/hardware/probe.h"
-#include "palpate/hardware/sim_camera.h"
-#include "palpate/hardware/sim_rig.h"
+#include "palpate/hardware/sim/sim_camera.h"
+#include "palpate/hardware/sim/sim_rig.h"
 
 namespace palpate::hw {
 namespace {

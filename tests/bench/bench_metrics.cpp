@@ -1,4 +1,4 @@
-// Selection, tactile descriptor and GLCM entropy costs (issue 6).
+// Selection, tactile descriptor and GLCM entropy costs.
 // Run: build/default/tests/bench/bench_metrics
 
 #include <cmath>

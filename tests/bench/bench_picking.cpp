@@ -1,6 +1,10 @@
-// Pick latency with 500 grasp glyphs in view (DESIGN.md "Budgets": a pick answers in <= 50 ms).
-//   BM_PickSearch: the screen-space nearest-glyph search alone (projection of every handle and
-//     outline segment), no GL.
+// Pick latency and frame time with 500 grasp markers in view (docs/subject_view.md; budgets: a
+// pick answers in <= 50 ms, a frame of the subject view with 20k points and 500 grasps <= 33 ms).
+//   BM_PickSearch: the screen-space nearest-marker search alone (every marker sampled and
+//     projected), no GL; /1 with the z-test against the object's depth buffer.
+//   BM_OccluderBuild: the object's depth buffer for the z-test (done once per camera change).
+//   BM_SubjectFrame: one frame of the subject view while rotating (the camera turns 1 degree per
+//     frame; 20 grasps picked, so 20 outlines); /0 without, /1 with eye-dome lighting.
 //   BM_ClickToModel: a synthetic click on the 3D view -> pick -> QUndoCommand on the model ->
 //     glyph layer rebuilt (no frame drawn).
 //   BM_ClickToFrame: the same plus rendering the new frame (needs an X display, e.g. Xvfb;
@@ -63,23 +67,50 @@ void BM_PickSearch(benchmark::State& state) {
   look.block<3, 3>(0, 0) << -1, 0, 0, 0, 0, 1, 0, 1, 0;
   look.block<3, 1>(0, 3) = -look.block<3, 3>(0, 0) * Eigen::Vector3d(0, 0.4, 0.05);
   view.world_to_ndc = proj * look;
-  const auto centres = picker.projectedHandles(view);
-  std::size_t visible = 0;
-  for (const auto& c : centres) visible += c.allFinite() ? 1 : 0;
-  if (visible < centres.size() / 2) {  // a click on nothing would measure an early exit
-    state.SkipWithError("the benchmark's camera does not see the glyphs");
+  view.world_to_eye = look;
+  const DepthOccluder occ(*cloud, view, 3.0, 0.004);
+  const bool occluded = state.range(0) != 0;
+  std::vector<Eigen::Vector2d> centres;
+  for (const auto& c : picker.visibleAnchors(view, occluded ? &occ : nullptr)) {
+    if (c.allFinite()) centres.push_back(c);
+  }
+  if (centres.size() < 150) {  // a click on nothing would measure an early exit
+    state.SkipWithError("the benchmark's camera does not see the markers");
     return;
   }
   std::size_t k = 0, hits = 0;
   for (auto _ : state) {
-    const PickResult r = picker.pick(view, centres[k++ % centres.size()]);
+    const PickResult r = picker.pick(view, centres[k++ % centres.size()], {},
+                                     occluded ? &occ : nullptr);
     hits += r.index >= 0;
     benchmark::DoNotOptimize(r);
   }
   state.counters["glyphs"] = 500;
+  state.counters["visible"] = static_cast<double>(centres.size());
   state.counters["hit_rate"] = static_cast<double>(hits) / static_cast<double>(k);
 }
-BENCHMARK(BM_PickSearch)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PickSearch)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_OccluderBuild(benchmark::State& state) {
+  const CloudPtr cloud = sphere(20000);
+  ViewProjection view;
+  view.width = 1280;
+  view.height = 800;
+  const double f = 1.0 / std::tan(15.0 * M_PI / 180.0), aspect = 1.6, n = 0.1, fa = 1.0;
+  Eigen::Matrix4d proj;
+  proj << f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (fa + n) / (n - fa), 2 * fa * n / (n - fa), 0, 0,
+      -1, 0;
+  Eigen::Matrix4d look = Eigen::Matrix4d::Identity();
+  look.block<3, 3>(0, 0) << -1, 0, 0, 0, 0, 1, 0, 1, 0;
+  look.block<3, 1>(0, 3) = -look.block<3, 3>(0, 0) * Eigen::Vector3d(0, 0.4, 0.05);
+  view.world_to_ndc = proj * look;
+  view.world_to_eye = look;
+  for (auto _ : state) {
+    const DepthOccluder occ(*cloud, view, 3.0, 0.004);
+    benchmark::DoNotOptimize(occ.coverage());
+  }
+}
+BENCHMARK(BM_OccluderBuild)->Unit(benchmark::kMillisecond);
 
 struct ViewFixture {
   GraspListModel model;
@@ -96,9 +127,10 @@ struct ViewFixture {
     view->setCloud(cloud);
     model.setGrasps(syntheticGlyphPool(*cloud, 500, 1).grasps);
     selection.begin(500);
-    ScreenPicker picker;
-    picker.setGlyphs(view->scene()->glyphShapes());
-    centres = picker.projectedHandles(view->projection());
+    view->render();
+    for (const auto& c : view->visibleAnchors()) {
+      if (c.allFinite()) centres.push_back(c);
+    }
   }
   void click(std::size_t k) {
     const Eigen::Vector2d& c = centres[k % centres.size()];
@@ -139,6 +171,28 @@ void BM_ClickToFrame(benchmark::State& state) {
   state.counters["picks"] = static_cast<double>(f.selection.pickedCount());
 }
 BENCHMARK(BM_ClickToFrame)->Unit(benchmark::kMillisecond)->Iterations(40);
+
+void BM_SubjectFrame(benchmark::State& state) {
+  std::string why;
+  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
+    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
+    return;
+  }
+  ViewFixture f;
+  f.view->setOverlayVisible(Overlay::kAlgorithmPicks, false);  // subject mode
+  f.view->scene()->setDepthShading(state.range(0) != 0);
+  for (int r = 0; r < 20; ++r) f.model.setSubjectPicked(r, true);
+  f.view->render();
+  CameraPose pose = f.view->cameraPose();
+  const Eigen::AngleAxisd turn(M_PI / 180.0, Eigen::Vector3d::UnitZ());
+  for (auto _ : state) {
+    pose.position = pose.focal_point + turn * (pose.position - pose.focal_point);
+    f.view->setCameraPose(pose);  // renders the new frame (point size, dimming, draw)
+  }
+  state.counters["point_px"] = f.view->scene()->pointSize();
+}
+BENCHMARK(BM_SubjectFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(60)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Saliency stage benchmarks (DESIGN.md "Budgets"): the whole stage on a 20k-point object, our
+// Saliency stage benchmarks (docs/method.md "Budgets"): the whole stage on a 20k-point object, our
 // supervoxels against PCL's SupervoxelClustering on the same points and resolutions, and the
 // growth of the cost from 10k to 160k points.
 //

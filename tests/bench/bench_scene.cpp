@@ -1,4 +1,4 @@
-// Scene preparation on the bundled captures (DESIGN.md budget: capture -> ready for the subject
+// Scene preparation on the bundled captures (docs/method.md budget: capture -> ready for the subject
 // <= 0.5 s on a 640 x 480 scene, of which segmentation is the first stage).
 
 #include <benchmark/benchmark.h>

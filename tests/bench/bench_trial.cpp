@@ -1,4 +1,4 @@
-// One trial from capture to "ready for the subject" (DESIGN.md "Budgets": <= 0.5 s on a 640 x 480
+// One trial from capture to "ready for the subject" (docs/method.md "Budgets": <= 0.5 s on a 640 x 480
 // scene), stage by stage, on the bundled real scenes and on the simulated robot, and the whole
 // chain's cost at 10k / 40k / 160k object points. Each run reports its stage times as counters;
 // BENCHMARKS.md puts them beside the budgets.
@@ -14,7 +14,7 @@
 #include "palpate/core/scene.h"
 #include "palpate/core/selection.h"
 #include "palpate/core/tactile_poses.h"
-#include "palpate/study/sim_backend.h"
+#include "palpate/study/sim/sim_backend.h"
 #include "palpate/study/study_definition.h"
 
 namespace {

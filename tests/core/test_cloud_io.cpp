@@ -9,6 +9,7 @@
 
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -18,7 +19,11 @@ namespace {
 const std::string kSamples = PALPATE_SAMPLES;
 const std::string kData = PALPATE_TEST_DATA;
 
-std::string tempPath(const std::string& name) { return ::testing::TempDir() + name; }
+// This test process's own folder (tests/common/temp_dir.h), removed when it exits.
+std::string tempPath(const std::string& name) {
+  static const testing::TempDir dir("palpate-cloud-io");
+  return dir / name;
+}
 
 std::string readBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

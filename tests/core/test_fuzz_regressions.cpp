@@ -13,7 +13,9 @@
 
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/grasp_pool_io.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -26,7 +28,8 @@ std::string readBytes(const fs::path& path) {
 }
 
 std::string writeTemp(const std::string& name, const std::string& bytes) {
-  const std::string path = ::testing::TempDir() + "fuzz_regression_" + name;
+  static const testing::TempDir dir("palpate-fuzz-regression");  // this process's own folder
+  const std::string path = dir / name;
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
 }
@@ -155,6 +158,18 @@ TEST(FuzzRegressions, ObjFaceCornersMustBeVertexIndices) {
   EXPECT_EQ(loadMesh(path).triangles.size(), 2u);
 }
 
+TEST(FuzzRegressions, AnObjMaterialLineWithoutAFileNameIsRefusedNotACrash) {
+  // PCL's OBJ reader takes an 'mtllib' line's second word with vector::at: without one it threw
+  // std::out_of_range, which nothing caught (found by CI's fuzz_cloud_io).
+  const std::string verts = "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\n";
+  for (const char* line : {"mtllib\n", "mtllibader\n"}) {
+    SCOPED_TRACE(line);
+    const std::string path = writeTemp("mtllib.obj", verts + line + "f 1 2 3\n");
+    expectError(path, "the parser rejected its data", [&] { loadMesh(path); });
+    expectError(path, "the parser rejected its data", [&] { loadCloud(path); });
+  }
+}
+
 TEST(FuzzRegressions, PlyMeshWithoutVertexElementIsRefused) {
   // "element rvetex 4": faces but no vertex element; PCL returned an empty vertex blob with a
   // non-zero size and the conversion bound a reference to a null pointer.
@@ -218,6 +233,80 @@ TEST(FuzzRegressions, FilesWithoutAnyPointAreRefused) {
                                    "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\n"
                                    "HEIGHT 1\nPOINTS 0\nDATA ascii\n");
   expectError(path, "it declares no points", [&] { loadCloud(path); });
+}
+
+TEST(FuzzRegressions, IntegersOfTheRunnersFilesAreCheckedNotCast) {
+  // CI's fuzz_execution_files: a plan whose "order" (or grasp_id, trial_index, frames_per_pad) was
+  // a float such as 1e300 was cast to int, which is undefined behaviour (UBSan stopped the
+  // fuzzer); an integer past int's range (4294967297) wrapped onto a small valid one.
+  ExecutionPlan plan;
+  plan.trial_key = "T7";
+  plan.trial = 7;
+  plan.participant = "P01";
+  plan.object = "mug";
+  plan.capture_source = "sim";
+  plan.probes_dir = "probes";
+  PlannedGrasp g;
+  g.grasp_id = 3;
+  g.conditions = {"algorithm"};
+  g.width_m = 0.05;
+  g.seed = 18446744073709551615u;
+  plan.grasps = {g};
+  const std::string good = writeTemp("plan.json", "");
+  writeExecutionPlan(good, plan);
+  const ExecutionPlan back = readExecutionPlan(good);
+  ASSERT_EQ(back.grasps.size(), 1u);
+  EXPECT_EQ(back.grasps[0].seed, 18446744073709551615u);
+  EXPECT_EQ(back.trial, 7);
+  const nlohmann::json original = readJsonFile(good, "plan");
+  struct Case {
+    std::string where;  // JSON pointer of the field
+    nlohmann::json value;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"/grasps/0/order", 1e300, "field 'grasps[0].order': must be an integer"},
+      {"/grasps/0/grasp_id", 4294967297u, "'grasps[0].grasp_id': is 4294967297, out of range"},
+      {"/grasps/0/grasp_id", -1, "'grasps[0].grasp_id': is -1, out of range"},
+      {"/trial_index", 2.5, "field 'trial_index': must be an integer"},
+      {"/frames_per_pad", -1e19, "field 'frames_per_pad': must be an integer"},
+      {"/trial", -3, "field 'trial': is -3, out of range"},
+      {"/grasps/0/seed", "-1", "'grasps[0].seed': is \"-1\"; must be the decimal digits"},
+      {"/grasps/0/seed", "12abc", "must be the decimal digits of a 64-bit seed"},
+      {"/grasps/0/seed", "18446744073709551616", "must be the decimal digits"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.where + " = " + c.value.dump());
+    nlohmann::json j = original;
+    j[nlohmann::json::json_pointer(c.where)] = c.value;
+    const std::string path = writeTemp("bad_plan.json", j.dump());
+    expectError(path, c.says, [&] { readExecutionPlan(path); });
+  }
+  // A probe file's grasp id likewise.
+  ProbeFile probe;
+  probe.observation.grasp_id = 3;
+  probe.observation.ok = false;
+  probe.observation.fault_step = "approach";
+  probe.observation.fault = "no IK solution";
+  const std::string probe_path = writeTemp("probe_3.json", "");
+  writeProbeFile(probe_path, probe);
+  for (const nlohmann::json& id : {nlohmann::json(1e300), nlohmann::json(4294967297u)}) {
+    nlohmann::json j = readJsonFile(probe_path, "probe");
+    j["grasp_id"] = id;
+    const std::string path = writeTemp("bad_probe.json", j.dump());
+    expectError(path, "field 'grasp_id'", [&] { readProbeFile(path, std::nullopt); });
+  }
+}
+
+TEST(FuzzRegressions, ASelectionIdPastIntsRangeIsNotAnotherGraspsId) {
+  // {"grasp_ids": [4294967297]} looked up in a pool was cast to int (1) and took grasp 1.
+  const std::string pool = writeTemp(
+      "pool.json", R"({"grasps": [{"id": 1, "position": [0, 0, 0.1],
+                       "quaternion_wxyz": [1, 0, 0, 0], "width": 0.05}]})");
+  const std::string ok = writeTemp("ids_ok.json", R"({"grasp_ids": [1]})");
+  ASSERT_EQ(loadGraspSet(ok, pool, "selection").size(), 1u);
+  const std::string far = writeTemp("ids_far.json", R"({"grasp_ids": [4294967297]})");
+  expectError(far, "grasp id 4294967297 is not in", [&] { loadGraspSet(far, pool, "selection"); });
 }
 
 }  // namespace

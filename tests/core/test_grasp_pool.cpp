@@ -1,5 +1,5 @@
 #include <atomic>
-// Grasp pool (DESIGN.md "Grasp pool"): known geometry, independent collision and table checks,
+// Grasp pool (docs/method.md "Grasp pool"): known geometry, independent collision and table checks,
 // >= 200 feasible grasps on the bundled objects, determinism, hooks, ranking and the cut.
 
 #include <gtest/gtest.h>
@@ -188,7 +188,7 @@ TEST(GraspPool, KrylonHasAtLeast200SafeGrasps) {
   expectAllSafe(pool, *krylon, HandGeometry{}, "krylon");
 }
 
-// The study's wrist camera sees one side of the object (DESIGN.md data flow).
+// The study's wrist camera sees one side of the object (docs/method.md data flow).
 const Eigen::Vector3d kEye(0.0, -0.35, 0.35);
 
 TEST(GraspPool, EveryYcbObjectAsTheWristCameraSeesItHasSafeGrasps) {

@@ -11,12 +11,15 @@
 #include "palpate/core/error.h"
 #include "palpate/core/grasp_pool.h"
 #include "palpate/core/grasp_pool_io.h"
+#include "temp_dir.h"
 
 namespace palpate {
 namespace {
 
+// This test process's own folder (tests/common/temp_dir.h), removed when it exits.
 std::string tempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("palpate_io_" + name)).string();
+  static const testing::TempDir dir("palpate-pool-io");
+  return dir / name;
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {

@@ -8,6 +8,7 @@
 
 #include "palpate/core/error.h"
 #include "palpate/core/hand_geometry.h"
+#include "temp_dir.h"
 
 namespace palpate {
 namespace {
@@ -17,7 +18,8 @@ std::string shippedHandFile() {
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  static const testing::TempDir dir("palpate-hand");  // this process's own folder
+  const std::string path = dir / name;
   std::ofstream(path) << text;
   return path;
 }

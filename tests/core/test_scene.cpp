@@ -13,6 +13,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/scene.h"
 #include "synthetic_scene.h"
+#include "temp_dir.h"
 
 namespace palpate {
 namespace {
@@ -172,8 +173,9 @@ TEST(PrepareScene, BadInputGivesClearErrors) {
 }
 
 TEST(LoadPose, ReadsTextAndJsonAndRejectsNonRigid) {
-  const std::string text = ::testing::TempDir() + "pose.txt";
-  const std::string json = ::testing::TempDir() + "pose.json";
+  const testing::TempDir dir;
+  const std::string text = dir / "pose.txt";
+  const std::string json = dir / "pose.json";
   std::ofstream(text) << "# base_from_camera\n1 0 0 0.1\n0 0 -1 0.2\n0 1 0 0.3\n0 0 0 1\n";
   std::ofstream(json) << "[1,0,0,0.1, 0,0,-1,0.2, 0,1,0,0.3, 0,0,0,1]";
   const Pose a = loadPose(text), b = loadPose(json);
@@ -183,7 +185,7 @@ TEST(LoadPose, ReadsTextAndJsonAndRejectsNonRigid) {
   EXPECT_THROW(loadPose(text), Error);
   std::ofstream(text) << "1 0 0\n";
   EXPECT_THROW(loadPose(text), Error);
-  EXPECT_THROW(loadPose(::testing::TempDir() + "no_such_pose.txt"), Error);
+  EXPECT_THROW(loadPose(dir / "no_such_pose.txt"), Error);
 }
 
 // ---- Real data ----------------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -133,6 +134,69 @@ TEST(Selection, ParamsChangeTheSelectionAsDocumented) {
             (std::vector<int>{18, 16, 20}));
 }
 
+// The fixture's set {12, 10, 14, 18, 16, 20} ranked by the cap's rule: 10 and 14 have two votes
+// (10 the smaller phi, 5 vs 10 degrees); then by best phi 18 (0), 16 (1), then 12 and 20 (both
+// 2 degrees up to rounding, so the fifth place is not asserted here; see the next test).
+TEST(Selection, CapKeepsTheBestByVotesPhiDistanceInSetOrder) {
+  Fixture f;
+  const Selection full = selectTactileGrasps(f.poses, f.pool);
+  EXPECT_EQ(full.n_a_before_cap, 6u);
+  EXPECT_FALSE(full.capped());
+  const std::pair<int, std::vector<int>> cases[] = {
+      {1, {10}},
+      {3, {10, 14, 18}},
+      {4, {10, 14, 18, 16}},
+      {6, {12, 10, 14, 18, 16, 20}},
+      {20, {12, 10, 14, 18, 16, 20}},
+  };
+  for (const auto& [cap, want] : cases) {
+    SelectionParams p;
+    p.max_grasps = cap;
+    const Selection s = selectTactileGrasps(f.poses, f.pool, p);
+    EXPECT_EQ(ids(s), want) << "max_grasps " << cap;
+    EXPECT_EQ(s.n_a_before_cap, 6u);
+    EXPECT_EQ(s.capped(), cap < 6);
+    EXPECT_EQ(s.poses[0].chosen_ids, full.poses[0].chosen_ids);  // provenance unchanged
+    for (const SelectedGrasp& g : s.grasps) {
+      const auto it =
+          std::find_if(full.grasps.begin(), full.grasps.end(),
+                       [&](const SelectedGrasp& h) { return h.grasp_id == g.grasp_id; });
+      ASSERT_NE(it, full.grasps.end());
+      EXPECT_EQ(g.votes.size(), it->votes.size());  // kept grasps keep their votes
+      EXPECT_EQ(g.pool_index, it->pool_index);
+    }
+  }
+}
+
+TEST(Selection, CapBreaksPhiTiesByDistanceThenId) {
+  // (id, votes, phi, distance): equal phi and distance for 9, 4, 7, 5; 3 nearer; 8 a smaller phi;
+  // 6 two votes.
+  const std::vector<std::tuple<int, int, double, double>> rows = {
+      {9, 1, 0.2, 0.01}, {4, 1, 0.2, 0.01}, {7, 1, 0.2, 0.01}, {3, 1, 0.2, 0.005},
+      {5, 1, 0.2, 0.01}, {8, 1, 0.1, 0.02}, {6, 2, 0.9, 0.03}};
+  Selection s;
+  for (const auto& [id, votes, phi, distance] : rows) {
+    SelectedGrasp g;
+    g.grasp_id = id;
+    for (int v = 0; v < votes; ++v) {
+      g.votes.push_back(SelectionVote{v, v, distance + 0.01 * v, phi + 0.1 * v, 0.0, 0.0});
+    }
+    s.grasps.push_back(g);
+  }
+  const Selection all = s;
+  // Rank: 6 (two votes), 8 (phi 0.1), 3 (phi 0.2, 5 mm), then 4, 5, 7, 9 by id.
+  const std::pair<int, std::vector<int>> cases[] = {
+      {1, {6}},          {2, {8, 6}},          {3, {3, 8, 6}},
+      {4, {4, 3, 8, 6}}, {5, {4, 3, 5, 8, 6}}, {6, {4, 7, 3, 5, 8, 6}}};
+  for (const auto& [cap, want] : cases) {
+    Selection c = all;
+    capSelection(c, cap);
+    EXPECT_EQ(ids(c), want) << "cap " << cap;  // in the set's order
+    EXPECT_EQ(c.n_a_before_cap, 7u);
+    EXPECT_TRUE(c.capped());
+  }
+}
+
 TEST(Selection, PoseWithoutCandidatesChoosesNothing) {
   Fixture f;
   f.poses.push_back(tactile(4, -0.5, 0, 0, 0, 0.05));
@@ -216,6 +280,11 @@ TEST(Selection, BadInputThrows) {
   SelectionParams neg;
   neg.radius_override = -1;
   EXPECT_THROW(selectTactileGrasps(f.poses, f.pool, neg), Error);
+  SelectionParams negative_cap;
+  negative_cap.max_grasps = -1;
+  EXPECT_THROW(selectTactileGrasps(f.poses, f.pool, negative_cap), Error);
+  Selection s;
+  EXPECT_THROW(capSelection(s, 0), Error);
   EXPECT_THROW(orientationRankingFromString("euler"), Error);
   EXPECT_EQ(orientationRankingFromString("geodesic"), OrientationRanking::kGeodesic);
 }

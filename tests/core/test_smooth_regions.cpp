@@ -157,7 +157,7 @@ TEST(SmoothRegions, MilkCartonLargestRegionsAreItsVisibleFaces) {
       EXPECT_LT(std::abs(face_normals[a].dot(face_normals[b])), std::cos(M_PI / 4));
   EXPECT_GE(big, 2);
   EXPECT_LE(big, 4);
-  // Measured (DESIGN.md): 7 regions of >= 50 points, the faces 7,552 and 3,359 points.
+  // Measured (docs/method.md): 7 regions of >= 50 points, the faces 7,552 and 3,359 points.
   EXPECT_EQ(r.regions.size(), 7u);
   EXPECT_EQ(r.regions[0].indices.size(), 7552u);
   EXPECT_EQ(r.regions[1].indices.size(), 3359u);

@@ -110,7 +110,7 @@ TEST(TactileDescriptor, ProbeWithoutContactHasNoDescriptor) {
   EXPECT_NE(d.missing_reason.find("pad 0"), std::string::npos);
   EXPECT_FALSE(d.pads[0].contact);
   EXPECT_TRUE(d.pads[1].contact);
-  none.pads[1].contact_points.resize(2);  // below min_contact_points = 3
+  none.pads[1].contact_points.clear();  // below min_contact_points = 1
   const TactileDescriptor e = computeTactileDescriptor(none);
   EXPECT_FALSE(e.valid());
   EXPECT_NE(e.missing_reason.find("pad 1"), std::string::npos);

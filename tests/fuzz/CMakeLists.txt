@@ -6,7 +6,7 @@
 # here means a reader grew a new dependency: add its source file to the list below.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
@@ -37,16 +37,29 @@ endfunction()
 palpate_fuzz_library(palpate_fuzz_core
   SOURCES ${_src}/core/src/error.cpp ${_src}/core/src/types.cpp ${_src}/core/src/cloud_io.cpp
           ${_src}/core/src/cloud_file_check.cpp ${_src}/core/src/grasp_pool_io.cpp
+          ${_src}/core/src/system_limits.cpp
   INCLUDES ${_src}/core/include ${_src}/core/src ${CMAKE_CURRENT_BINARY_DIR}/include
   LINK palpate_fuzz_pcl Eigen3::Eigen nlohmann_json::nlohmann_json)
+# The external runner's files: plan.json and probe files (palpate_core subset).
+palpate_fuzz_library(palpate_fuzz_files
+  SOURCES ${_src}/core/src/execution_files.cpp ${_src}/core/src/json_files.cpp
+  INCLUDES ${_src}/core/include
+  LINK palpate_fuzz_core)
 # Modbus RTU framing and the Hand-E register map (palpate_hardware subset; no libmodbus).
 palpate_fuzz_library(palpate_fuzz_hardware
   SOURCES ${_src}/hardware/src/modbus_rtu.cpp ${_src}/hardware/src/hande_registers.cpp
   INCLUDES ${_src}/hardware/include)
-# Study definition reader (palpate_study subset).
+# Study definition reader (palpate_study subset); it validates the method's parameters, whose
+# selection ranking names live in core's selection.cpp, and the camera section (the camera file
+# reader, pose files and the Kinova camera's parameters, without its GStreamer driver).
 palpate_fuzz_library(palpate_fuzz_study
   SOURCES ${_src}/study/src/study_definition.cpp ${_src}/study/src/study_util.cpp
-  INCLUDES ${_src}/study/include ${_src}/study/src
+          ${_src}/study/src/camera_settings.cpp
+          ${_src}/core/src/method_params.cpp ${_src}/core/src/selection.cpp
+          ${_src}/core/src/rotation_metrics.cpp ${_src}/core/src/camera_file.cpp
+          ${_src}/core/src/json_files.cpp ${_src}/core/src/pose_file.cpp
+          ${_src}/hardware/src/kinova_camera_params.cpp
+  INCLUDES ${_src}/study/include ${_src}/study/src ${_src}/hardware/include
   LINK palpate_fuzz_core yaml-cpp)
 
 function(palpate_add_fuzzer name lib)
@@ -60,4 +73,6 @@ endfunction()
 palpate_add_fuzzer(fuzz_cloud_io palpate_fuzz_core)
 palpate_add_fuzzer(fuzz_grasp_pool_io palpate_fuzz_core)
 palpate_add_fuzzer(fuzz_study_definition palpate_fuzz_study)
+palpate_add_fuzzer(fuzz_study_aliases palpate_fuzz_study)
 palpate_add_fuzzer(fuzz_modbus_rtu palpate_fuzz_hardware)
+palpate_add_fuzzer(fuzz_execution_files palpate_fuzz_files)

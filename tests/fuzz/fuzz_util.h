@@ -11,17 +11,16 @@
 #include <fstream>
 #include <string>
 
+#include "../common/temp_dir.h"
+
 namespace palpate::fuzz {
 
-// A scratch folder of this process (libFuzzer's -jobs/-workers run several at once).
+// A scratch folder of this process (libFuzzer's -jobs/-workers run several at once): the tests'
+// one temporary-folder helper, a unique name per process.
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() /
-             ("palpate_fuzz_" + std::to_string(static_cast<long>(::getpid())));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const palpate::testing::TempDir dir("palpate-fuzz");
+  static const std::filesystem::path path = dir.fsPath();
+  return path;
 }
 
 inline std::string writeScratch(const std::string& name, const std::uint8_t* data,

@@ -218,13 +218,28 @@ def studies():
     write("fuzz_study_definition", "anchors.yaml",
           "base: &b {name: a, capture: camera}\npalpate_study: 1\ntitle: t\nobjects: [*b]\n"
           "participants: [{id: P1}]\n")
+    # The wrist camera's section (docs/camera.md "In a study file"), inline only: the fuzz
+    # target's scratch folder has no camera or pose files.
+    write("fuzz_study_definition", "camera.yaml",
+          "palpate_study: 1\ntitle: cam\nbackend: real\n"
+          "backend_params: {external: {perception: kinova}}\n"
+          "camera:\n  host: rtsp://192.168.1.10\n"
+          "  depth: {width: 480, height: 270, fx: 360.013, fy: 360.013, cx: 243.872, cy: 137.922,"
+          " min_range_m: 0.18, max_range_m: 3.0}\n"
+          "  color: {width: 1280, height: 720, fx: 1301.2, fy: 1300.8, cx: 633.5, cy: 361.0,"
+          " distortion: [0.11, -0.23, 0.0004, -0.0011, 0.09]}\n"
+          "  depth_in_color_m: [-0.0195, -0.005, 0]\n"
+          "  base_from_camera: [1, 0, 0, 0.4, 0, -1, 0, 0, 0, 0, -1, 0.6, 0, 0, 0, 1]\n"
+          "  frames: 5\n  timeout_s: 10\n"
+          "objects:\n  - {name: mug, abbreviation: mug, capture: camera}\n"
+          "participants:\n  - id: P01\n")
     write("fuzz_study_definition", "bad_syntax.yaml", "title: [unclosed\nobjects: {\n")
     write("fuzz_study_definition", "complex_key.yaml",
           "? [a, b]\n: 1\ntitle: t\n")
 
 
 def modbus():
-    # Frames from the Hand-E manual (DESIGN.md "Hardware facts"), and replies built like them.
+    # Frames from the Hand-E manual (docs/method.md "Hardware facts"), and replies built like them.
     def crc(b):
         c = 0xFFFF
         for x in b:
@@ -247,8 +262,41 @@ def modbus():
                                                          0]))
 
 
+def execution_files():
+    # fuzz_execution_files selector: byte 0 even = probe file, odd = plan.json
+    # (docs/external_runner.md).
+    frame = [[0.0] * 18 for _ in range(10)]
+    frame[4][7] = 3.5
+    ok = {"format": "palpate probe 1", "trial_id": "T5", "grasp_id": 12, "outcome": "ok",
+          "squeezed_width_m": 0.0398,
+          "pads": [{"finger": k, "frames": [{"t_s": 12.41, "pressure_kpa": frame},
+                                            {"t_s": 12.42, "pressure_kpa": frame}]}
+                   for k in (0, 1)],
+          "device": {"outcome": "contact", "timings_ms": []}}
+    write("fuzz_execution_files", "probe_ok.json", b"\0" + json.dumps(ok).encode())
+    fault = {"format": "palpate probe 1", "trial_id": "", "grasp_id": 31, "outcome": "fault",
+             "fault": {"step": "approach", "message": "arm: ACTION_ABORT (protective stop)"},
+             "squeezed_width_m": 0.0,
+             "pads": [{"finger": 0, "frames": []}, {"finger": 1, "frames": []}]}
+    write("fuzz_execution_files", "probe_fault.json", b"\0" + json.dumps(fault).encode())
+    eye = [1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0]
+    grasp = [1.0, 0, 0, 0.4, 0, 1.0, 0, 0.1, 0, 0, 1.0, 0.05, 0, 0, 0, 1.0]
+    plan = {"format": "palpate plan 1", "trial_id": "T5", "trial": 5, "participant": "P01",
+            "object": "mug", "trial_index": 0,
+            "capture": {"source": "sim", "base_from_camera": eye},
+            "frames_per_pad": 10, "probes_dir": "probes",
+            "pad": {"rows": 10, "cols": 18, "unit": "kPa"},
+            "grasps": [{"order": 0, "grasp_id": 12, "conditions": ["algorithm", "random"],
+                        "base_from_grasp": grasp, "base_from_pre_grasp": grasp,
+                        "base_from_retreat": grasp, "width_m": 0.04, "open_width_m": 0.05,
+                        "squeeze_m": 0.0, "force_n": 20.0, "seed": "7",
+                        "probe_file": "probe_12.json"}]}
+    write("fuzz_execution_files", "plan.json", b"\1" + json.dumps(plan).encode())
+
+
 if __name__ == "__main__":
     clouds()
     pools()
     studies()
     modbus()
+    execution_files()

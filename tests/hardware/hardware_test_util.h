@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "palpate/core/types.h"
-#include "palpate/hardware/mesh_bvh.h"
+#include "palpate/hardware/sim/mesh_bvh.h"
 
 namespace palpate::hw::test {
 

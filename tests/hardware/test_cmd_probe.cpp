@@ -1,4 +1,4 @@
-// `palpate probe` end to end: a box mesh, a two-grasp pool, records and images on disk.
+// `palpate probe` end to end: a box mesh, a two-grasp pool, probe files and images on disk.
 
 #include <cstdlib>
 #include <filesystem>
@@ -8,7 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/cloud_io.h"
-#include "palpate/hardware/sim_camera.h"
+#include "palpate/core/file_formats.h"
+#include "palpate/hardware/probe.h"
+#include "palpate/hardware/sim/sim_camera.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -27,9 +30,8 @@ void writeBoxPly(const fs::path& path) {
 
 TEST(CmdProbe, WritesRecordsAndPressureImagesForTheChosenIds) {
   if (!fs::exists(PALPATE_BINARY)) GTEST_SKIP() << "build the palpate target first";
-  const fs::path dir = fs::temp_directory_path() / "palpate_cmd_probe_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const palpate::testing::TempDir tmp;
+  const fs::path dir = tmp.fsPath();
   writeBoxPly(dir / "box.ply");
   {
     // Grasp 3 squeezes the box across its 4 cm side from above; 7 closes on air; 8 is not asked.
@@ -47,19 +49,24 @@ TEST(CmdProbe, WritesRecordsAndPressureImagesForTheChosenIds) {
   std::ifstream s(dir / "out" / "summary.json");
   const auto summary = nlohmann::json::parse(s);
   ASSERT_EQ(summary["probes"].size(), 2u);
-  std::ifstream r3(dir / "out" / "probe_3.json");
-  const auto rec = nlohmann::json::parse(r3);
-  EXPECT_EQ(rec["outcome"], "contact");
-  EXPECT_NEAR(rec["contact_width_m"].get<double>(), 0.04, 0.0005);
-  ASSERT_EQ(rec["pads"].size(), 2u);
-  for (const auto& pad : rec["pads"]) {
-    EXPECT_EQ(pad["contacts"].size(), 170u);  // 17 of 18 columns x 10 rows
-    EXPECT_EQ(pad["frames"].size(), 10u);
-    EXPECT_EQ(pad["mean_pressure_kpa"].size(), 180u);
-    EXPECT_TRUE(fs::exists(dir / "out" / pad["image"].get<std::string>()));
+  // Probe files in the one layout (file_formats.h): what a lab's runner writes too.
+  const palpate::ProbeFile p3 = palpate::readProbeFile((dir / "out" / "probe_3.json").string(), "");
+  EXPECT_EQ(p3.observation.grasp_id, 3);
+  EXPECT_TRUE(p3.observation.ok);
+  EXPECT_EQ(p3.device["outcome"], "contact");
+  EXPECT_NEAR(p3.device["contact_width_m"].get<double>(), 0.04, 0.0005);
+  const palpate::ProbeObservation o3 = palpate::hw::observationOf(p3, palpate::hw::ProbeParams{});
+  for (int k = 0; k < 2; ++k) {
+    // 17 of 18 columns x 10 rows face the box; the foam spreads load from column 1 onto column
+    // 0 (1 mm above the top face) too (docs/tactile_model.md "Foam"): all 180 carry pressure.
+    EXPECT_EQ(o3.pads[k].contact_points.size(), 180u);
+    EXPECT_EQ(p3.device["pads"][k]["contacts"].size(), 180u);
+    EXPECT_EQ(p3.frames[k].size(), 10u);
+    EXPECT_TRUE(fs::exists(dir / "out" / p3.device["pads"][k]["image"].get<std::string>()));
   }
-  std::ifstream r7(dir / "out" / "probe_7.json");
-  EXPECT_EQ(nlohmann::json::parse(r7)["outcome"], "no_contact");
+  const palpate::ProbeFile p7 = palpate::readProbeFile((dir / "out" / "probe_7.json").string(), "");
+  EXPECT_EQ(p7.device["outcome"], "no_contact");
+  EXPECT_TRUE(p7.observation.ok);
   EXPECT_FALSE(fs::exists(dir / "out" / "probe_8.json"));
   // An id that is not in the pool is the caller's mistake: exit 2 with a message.
   const std::string bad = std::string(PALPATE_BINARY) + " probe --object " +
@@ -70,14 +77,12 @@ TEST(CmdProbe, WritesRecordsAndPressureImagesForTheChosenIds) {
   std::ifstream err(dir / "stderr.txt");
   const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("42"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(CmdSegment, SegmentsASavedSimulatedCaptureUnchanged) {
   if (!fs::exists(PALPATE_BINARY)) GTEST_SKIP() << "build the palpate target first";
-  const fs::path dir = fs::temp_directory_path() / "palpate_cmd_segment_sim_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const palpate::testing::TempDir tmp;
+  const fs::path dir = tmp.fsPath();
   palpate::hw::SimDepthCamera camera(
       std::make_shared<const palpate::hw::MeshBvh>(
           palpate::loadMesh(std::string(PALPATE_SAMPLES) + "/objects/ycb/005_tomato_soup_can.ply")),
@@ -101,7 +106,6 @@ TEST(CmdSegment, SegmentsASavedSimulatedCaptureUnchanged) {
   const auto extent = summary["objects"][0]["extent"];
   // The can is 0.102 m tall; segment drops the lowest 1 cm as table (ScenePrep::min_height).
   EXPECT_NEAR(extent[2].get<double>(), 0.102 - 0.01, 0.004);
-  fs::remove_all(dir);
 }
 
 }  // namespace

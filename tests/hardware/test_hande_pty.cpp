@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "palpate/hardware/hande_modbus.h"
-#include "palpate/hardware/hande_pty_server.h"
+#include "palpate/hardware/sim/hande_pty_server.h"
 
 namespace palpate::hw {
 namespace {

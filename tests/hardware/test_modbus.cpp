@@ -10,7 +10,7 @@ using modbus::Bytes;
 
 std::vector<std::uint16_t> regs(const HandERegisters& r) { return {r.begin(), r.end()}; }
 
-// Frames from the Hand-E manual (DESIGN.md "Hardware facts").
+// Frames from the Hand-E manual (docs/method.md "Hardware facts").
 const Bytes kClear = {0x09, 0x10, 0x03, 0xE8, 0x00, 0x03, 0x06, 0x00,
                       0x00, 0x00, 0x00, 0x00, 0x00, 0x73, 0x30};
 const Bytes kActivate = {0x09, 0x10, 0x03, 0xE8, 0x00, 0x03, 0x06, 0x01,

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "palpate/core/error.h"
-#include "palpate/hardware/sim_arm.h"
+#include "palpate/hardware/sim/sim_arm.h"
 
 namespace palpate::hw {
 namespace {

@@ -10,7 +10,8 @@
 #include "palpate/core/error.h"
 #include "palpate/core/scene.h"
 #include "palpate/hardware/kinematics.h"
-#include "palpate/hardware/sim_camera.h"
+#include "palpate/hardware/sim/sim_camera.h"
+#include "temp_dir.h"
 
 namespace palpate::hw {
 namespace {
@@ -194,8 +195,8 @@ TEST(FileCamera, ReplaysASavedSimulatedCaptureIntoTheSameSegmentation) {
   ASSERT_TRUE(sim.bringUp());
   Capture cap;
   ASSERT_TRUE(sim.capture(cap));
-  const auto dir = std::filesystem::temp_directory_path() / "palpate_file_camera_test";
-  std::filesystem::create_directories(dir);
+  const palpate::testing::TempDir tmp;
+  const auto dir = tmp.fsPath();
   const std::string path = (dir / "capture.pcd").string();
   saveCloud(path, *cap.cloud);
 
@@ -211,7 +212,6 @@ TEST(FileCamera, ReplaysASavedSimulatedCaptureIntoTheSameSegmentation) {
   ASSERT_EQ(b.objects.size(), 1u);
   EXPECT_EQ(a.objects[0].indices.size(), b.objects[0].indices.size());
   EXPECT_EQ(files.capture(replay).code, FaultCode::kInvalidCommand);  // nothing left
-  std::filesystem::remove_all(dir);
 
   FileCamera missing({"/nonexistent/capture.pcd"}, makeManualClock());
   EXPECT_EQ(missing.configure().code, FaultCode::kInvalidCommand);

@@ -6,7 +6,7 @@
 #include "hardware_test_util.h"
 #include "palpate/core/error.h"
 #include "palpate/hardware/probe.h"
-#include "palpate/hardware/sim_rig.h"
+#include "palpate/hardware/sim/sim_rig.h"
 
 namespace palpate::hw {
 namespace {
@@ -29,7 +29,7 @@ SimRig boxRig(SimRigParams params = {}) {
   return makeSimRig(test::boxBvh(0.04, 0.06, kTop), params);
 }
 
-double meanContactPressure(const PadRecord& pad) {
+double meanContactPressure(const PadTrace& pad) {
   if (pad.contacts.empty()) return 0.0;
   double s = 0;
   for (const auto& c : pad.contacts) s += c.pressure_kpa;
@@ -53,20 +53,23 @@ TEST(SimProbe, BoxSqueezedAcrossItsFourCentimetreSideTouchesBothPadsOnTheExpecte
   EXPECT_LT(rec.squeezed_width, rec.contact_width);
   const PadGeometry g;
   for (int k = 0; k < 2; ++k) {
-    const PadRecord& pad = rec.pads[k];
+    const PadTrace& pad = rec.pads[k];
     ASSERT_EQ(pad.frames.size(), 10u);
     // Expected: every taxel whose centre lies below the top face, i.e. columns 1..17 (column 0
-    // is 2.5 + 0.1 mm above the box), all rows (the box is 6 cm deep, the pad 3 cm).
+    // is 1 mm above the box), all rows (the box is 6 cm deep, the pad 3 cm). Column 0 carries
+    // only what the foam spreads to it from column 1 (tests/hardware/test_foam.cpp).
     std::vector<int> touched(g.taxels(), 0);
     for (const auto& c : pad.contacts) touched[c.row * g.cols + c.col] = 1;
     for (int r = 0; r < g.rows; ++r) {
-      for (int c = 0; c < g.cols; ++c) {
-        EXPECT_EQ(touched[r * g.cols + c], c >= 1 ? 1 : 0)
-            << "pad " << k << " taxel " << r << "," << c;
+      for (int c = 1; c < g.cols; ++c) {
+        EXPECT_EQ(touched[r * g.cols + c], 1) << "pad " << k << " taxel " << r << "," << c;
       }
+      EXPECT_LT(pad.mean.at(r, 0), 0.35 * pad.mean.at(r, 1)) << "pad " << k << " row " << r;
     }
-    // Contact points lie on the box face x = -+2 cm (within the foam model and noise).
+    // Contact points lie on the box face x = -+2 cm (within the foam model and noise); column
+    // 0's pressure is spread load, so its point says where the pad is, not the face.
     for (const auto& c : pad.contacts) {
+      if (c.col == 0) continue;
       const Eigen::Vector3d w = rec.world_from_base * c.base;
       EXPECT_NEAR(std::abs(w.x()), 0.02, 3e-4) << "pad " << k;
       EXPECT_LT(w.z(), kTop + 1e-3);
@@ -113,7 +116,8 @@ TEST(SimProbe, PressureRisesWithTheSqueeze) {
   for (double squeeze : {0.0005, 0.001, 0.002, 0.003}) {
     SimRig rig = boxRig();
     ProbeParams p;
-    p.squeeze = squeeze;
+    p.squeeze = squeeze;  // distance-limited, with a force limit that does not stop it first
+    p.squeeze_force = 60.0;
     const ProbeRecord rec = probeGrasp(rig.devices(), boxGrasp(), p);
     ASSERT_EQ(rec.outcome, ProbeOutcome::kContact) << rec.fault.message;
     mean.push_back(0.5 * (meanContactPressure(rec.pads[0]) + meanContactPressure(rec.pads[1])));
@@ -158,6 +162,7 @@ TEST(SimProbe, DeepSqueezeSaturatesAtFivePsi) {
   SimRig rig = boxRig();
   ProbeParams p;
   p.squeeze = 0.005;  // 2.5 mm per pad: 37.5 kPa of foam pressure, beyond the 34.47 kPa range
+  p.squeeze_force = 130.0;
   const ProbeRecord rec = probeGrasp(rig.devices(), boxGrasp(), p);
   ASSERT_EQ(rec.outcome, ProbeOutcome::kContact) << rec.fault.message;
   const double full = 5 * kPsiToKpa;

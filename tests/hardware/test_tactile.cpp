@@ -9,8 +9,8 @@ namespace {
 TEST(PadGeometry, TaxelPitchAndCentresMatchTheArray) {
   const PadGeometry g;
   EXPECT_EQ(g.taxels(), 180);
-  EXPECT_NEAR(g.pitchU(), 0.055 / 18, 1e-12);  // ~3.06 mm
-  EXPECT_NEAR(g.pitchV(), 0.003, 1e-12);
+  EXPECT_NEAR(g.pitchX(), 0.055 / 18, 1e-12);  // ~3.06 mm
+  EXPECT_NEAR(g.pitchY(), 0.003, 1e-12);
   EXPECT_NEAR(g.taxelCentre(0, 0).x(), -0.0275 + 0.5 * 0.055 / 18, 1e-12);
   EXPECT_NEAR(g.taxelCentre(9, 17).y(), 0.015 - 0.0015, 1e-12);
 }
@@ -56,7 +56,7 @@ TEST(ContactPoints, TaxelCentresArePushedInByTheFoamCompression) {
   EXPECT_NEAR(pts[0].compression, 0.001, 1e-12);
   EXPECT_NEAR(pts[0].pad.z(), -0.001, 1e-12);
   EXPECT_NEAR((pts[0].base -
-               (base_from_pad.translation() + g.taxelCentre(2, 5) - Eigen::Vector3d(0, 0, 0.001)))
+               (base_from_pad.translation() + g.taxelCentre3d(2, 5) - Eigen::Vector3d(0, 0, 0.001)))
                   .norm(),
               0.0, 1e-12);
 }

@@ -1,37 +1,40 @@
 #pragma once
 
-// Shared helpers of the study tests: a temporary folder and a small study file on the bundled
-// YCB meshes.
+// Shared helpers of the study tests: a small study file on the bundled YCB meshes (and the
+// temporary folder of tests/common/temp_dir.h).
 
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
+#include "palpate/core/error.h"
 #include "palpate/study/session_store.h"
+#include "store_internal.h"
+#include "temp_dir.h"
 
 namespace palpate::study::testing {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "palpate-study-XXXXXX").string();
-    path_ = ::mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
-                                 std::filesystem::perm_options::add, ec);
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+using palpate::testing::TempDir;
 
- private:
-  std::string path_;
-};
+// The message of the palpate::Error that `f` throws; "" when it throws none.
+inline std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// White-box reads of a store in SQL (the library's private StoreSql; product code outside
+// palpate_study uses the typed reads).
+inline SqlTable sql(const SessionStore& store, const std::string& query) {
+  return detail::StoreSql::query(store, query);
+}
 
 inline std::string ycb(const std::string& file) {
   return std::string(PALPATE_SAMPLES) + "/objects/ycb/" + file;

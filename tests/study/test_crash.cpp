@@ -54,7 +54,7 @@ TEST(CrashSafety, KilledTwentyTimesThenResumedEqualsAnUninterruptedRun) {
       ro.read_only = true;
       SessionStore s(dir / "crashed", ro);
       return std::get<std::int64_t>(
-          s.query(std::string("SELECT COUNT(*) FROM ") + table).rows[0][0]);
+          testing::sql(s, std::string("SELECT COUNT(*) FROM ") + table).rows[0][0]);
     } catch (const std::exception&) {
       return 0;  // being created right now
     }
@@ -91,8 +91,8 @@ TEST(CrashSafety, KilledTwentyTimesThenResumedEqualsAnUninterruptedRun) {
       StoreOptions ro;
       ro.read_only = true;
       if (SessionStore::exists(dir / "crashed")) {
-        const SqlTable active = SessionStore(dir / "crashed", ro)
-                                    .query("SELECT step FROM trials WHERE status = 'active'");
+        const SqlTable active = testing::sql(SessionStore(dir / "crashed", ro),
+                                             "SELECT step FROM trials WHERE status = 'active'");
         moments += "(" +
                    (active.rows.empty() ? std::string("between trials")
                                         : std::get<std::string>(active.rows[0][0])) +
@@ -117,7 +117,8 @@ TEST(CrashSafety, KilledTwentyTimesThenResumedEqualsAnUninterruptedRun) {
   EXPECT_GT(a.size(), 10000u);
   EXPECT_TRUE(a == b) << testing::firstDifference(a, b) << "\nkill moments (ms): " << moments;
   // One session per process that got as far as opening the store.
-  EXPECT_GE(std::get<std::int64_t>(crashed.query("SELECT COUNT(*) FROM sessions").rows[0][0]), 2);
+  EXPECT_GE(
+      std::get<std::int64_t>(testing::sql(crashed, "SELECT COUNT(*) FROM sessions").rows[0][0]), 2);
   // Every referenced cloud exists and matches its checksum; the files equal the reference's.
   for (const auto& t : crashed.trials()) {
     const auto c = crashed.currentCapture(t.id);
@@ -144,7 +145,8 @@ TEST(CrashSafety, TermSignalPausesAtASafePointAndResumeFinishes) {
       StoreOptions ro;
       ro.read_only = true;
       SessionStore s(dir / "study.study", ro);
-      if (std::get<std::int64_t>(s.query("SELECT COUNT(*) FROM events").rows[0][0]) >= 3) break;
+      if (std::get<std::int64_t>(testing::sql(s, "SELECT COUNT(*) FROM events").rows[0][0]) >= 3)
+        break;
     } catch (const std::exception&) {
     }
   }
@@ -155,8 +157,8 @@ TEST(CrashSafety, TermSignalPausesAtASafePointAndResumeFinishes) {
     StoreOptions ro;
     ro.read_only = true;
     SessionStore store(store_dir, ro);
-    const auto paused = store.query("SELECT COUNT(*) FROM events WHERE kind = 'pause'");
-    const auto done = store.query("SELECT COUNT(*) FROM trials WHERE status = 'done'");
+    const auto paused = testing::sql(store, "SELECT COUNT(*) FROM events WHERE kind = 'pause'");
+    const auto done = testing::sql(store, "SELECT COUNT(*) FROM trials WHERE status = 'done'");
     EXPECT_LT(std::get<std::int64_t>(done.rows[0][0]), 6);
     EXPECT_EQ(std::get<std::int64_t>(paused.rows[0][0]), 1);
   }

@@ -95,8 +95,9 @@ TEST_F(ExportTest, TidyFilesHaveTheirDocumentedColumnsAndOneRowPerObservation) {
   SessionStore store(store_, ro);
   exportStudy(store, *dir_ / "export2");
   const CsvTable probes = readCsv(*dir_ / "export2/probes.csv");
-  EXPECT_EQ(probes.rows.size(), static_cast<std::size_t>(std::get<std::int64_t>(
-                                    store.query("SELECT COUNT(*) FROM probes").rows[0][0])));
+  EXPECT_EQ(probes.rows.size(),
+            static_cast<std::size_t>(std::get<std::int64_t>(
+                testing::sql(store, "SELECT COUNT(*) FROM probes").rows[0][0])));
   probes.column("pad0_peak_kpa");
   const CsvTable taxels = readCsv(*dir_ / "export2/taxels.csv");
   std::size_t ok = 0;
@@ -139,7 +140,9 @@ TEST_F(ExportTest, ReportCommandWritesTableOneInThePapersLayout) {
   EXPECT_EQ(ag.rows.size(), 6u);
   std::ifstream md(*dir_ / "report/report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), {});
-  EXPECT_THAT(text, HasSubstr("| | Human baseline vs. | mug | box | ap |"));
+  // Scripted participants are named as such, not as humans.
+  EXPECT_THAT(text, HasSubstr("| | Participant (scripted: policy) vs. | mug | box | ap |"));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("Human baseline")));
   EXPECT_THAT(text, HasSubstr("| Position error (m) | Ours (trial 1) |"));
   EXPECT_THAT(text, HasSubstr("Inter-participant agreement"));
   // Without --include-scripted the scripted rows are left out, and the report says so.

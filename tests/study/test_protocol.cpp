@@ -8,9 +8,9 @@
 #include "cli_runner.h"
 #include "palpate/core/error.h"
 #include "palpate/study/analysis.h"
-#include "palpate/study/fake_backend.h"
 #include "palpate/study/protocol.h"
 #include "palpate/study/scripted_participant.h"
+#include "palpate/study/sim/fake_backend.h"
 #include "study_fixture.h"
 
 namespace palpate::study {
@@ -93,11 +93,13 @@ TEST(Protocol, SameSeedGivesTheSameStudyAndAnotherSeedDoesNot) {
     return y;
   }());
   SessionStore sc(runSmallStudy(other, 1, "c"));
-  EXPECT_NE(std::get<std::string>(sa.query("SELECT group_concat(grasp_id) FROM "
-                                           "selection_grasps")
+  EXPECT_NE(std::get<std::string>(testing::sql(sa,
+                                               "SELECT group_concat(grasp_id) FROM "
+                                               "selection_grasps")
                                       .rows[0][0]),
-            std::get<std::string>(sc.query("SELECT group_concat(grasp_id) FROM "
-                                           "selection_grasps")
+            std::get<std::string>(testing::sql(sc,
+                                               "SELECT group_concat(grasp_id) FROM "
+                                               "selection_grasps")
                                       .rows[0][0]));
 }
 
@@ -148,9 +150,9 @@ TEST_F(SubjectStep, WrongNumberOfPicksIsRefusedAndWritesNothing) {
 }
 
 TEST_F(SubjectStep, SubjectIsToldOnlyNa) {
-  const auto ev = store_->query(
-      "SELECT payload_json FROM events WHERE kind = 'selection_start' AND trial_id = " +
-      std::to_string(id_));
+  const auto ev = testing::sql(
+      *store_, "SELECT payload_json FROM events WHERE kind = 'selection_start' AND trial_id = " +
+                   std::to_string(id_));
   ASSERT_EQ(ev.rows.size(), 1u);
   const auto payload = nlohmann::json::parse(std::get<std::string>(ev.rows[0][0]));
   EXPECT_EQ(payload.size(), 1u);
@@ -177,9 +179,10 @@ TEST_F(SubjectStep, SelectionInProgressComesBackWithItsPicks) {
   const SubjectView again = engine.subjectView(id_);
   EXPECT_EQ(again.picks, (std::vector<int>{a, b}));
   EXPECT_EQ(again.actions, 5u);
-  const auto views = store.query("SELECT payload_json FROM events WHERE kind = 'view_change'");
-  ASSERT_EQ(views.rows.size(), 1u);
-  EXPECT_THAT(std::get<std::string>(views.rows[0][0]), HasSubstr("base_from_view"));
+  const std::vector<EventRow> views = store.events("view_change");
+  ASSERT_EQ(views.size(), 1u);
+  EXPECT_EQ(views[0].trial_id, id_);
+  EXPECT_TRUE(views[0].payload.contains("base_from_view")) << views[0].payload;
 }
 
 TEST(Protocol, StopPausesAndTheRunResumesWhereItStood) {
@@ -210,9 +213,9 @@ TEST(Protocol, StopPausesAndTheRunResumesWhereItStood) {
   const RunSummary s = runStudy(engine, policy);
   EXPECT_EQ(s.trials_done, 4u);
   EXPECT_EQ(s.trials_remaining, 0u);
-  const auto kinds = store.query(
-      "SELECT kind FROM events WHERE kind IN ('pause', 'resume') "
-      "ORDER BY id");
+  const auto kinds = testing::sql(store,
+                                  "SELECT kind FROM events WHERE kind IN ('pause', 'resume') "
+                                  "ORDER BY id");
   ASSERT_EQ(kinds.rows.size(), 2u);
   EXPECT_EQ(std::get<std::string>(kinds.rows[0][0]), "pause");
   EXPECT_EQ(std::get<std::string>(kinds.rows[1][0]), "resume");
@@ -322,9 +325,9 @@ TEST(Protocol, ABackendFailureIsRecordedAsAFaultAndTheStepIsRetried) {
   engine.begin(id, "scripted", "policy");
   EXPECT_THROW(engine.advance(id), Error);
   EXPECT_EQ(store.trial(id).step, TrialStep::kCapture);
-  const auto faults = store.query("SELECT payload_json FROM events WHERE kind = 'device_fault'");
-  ASSERT_EQ(faults.rows.size(), 1u);
-  EXPECT_THAT(std::get<std::string>(faults.rows[0][0]), HasSubstr("capture: camera: no frame"));
+  const std::vector<EventRow> faults = store.events("device_fault", id);
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_THAT(faults[0].payload.dump(), HasSubstr("capture: camera: no frame"));
   EXPECT_EQ(engine.advance(id), TrialStep::kSubject);
 }
 
@@ -335,7 +338,7 @@ TEST(Protocol, UnknownBackendIsAClearError) {
                                           " --backend real --participant scripted:policy");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr("trial backend 'real' is not available"));
-  EXPECT_THAT(r.output, HasSubstr("available: fake, sim"));
+  EXPECT_THAT(r.output, HasSubstr("available: external, fake, kinova, sim"));
   const auto human = palpate::testing::runCli("study run " + yaml + " --backend fake");
   EXPECT_EQ(human.code, 2);
   EXPECT_THAT(human.output, HasSubstr("humans pick in the GUI"));

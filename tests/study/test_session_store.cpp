@@ -10,10 +10,10 @@
 
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
-#include "palpate/study/fake_backend.h"
 #include "palpate/study/protocol.h"
 #include "palpate/study/scripted_participant.h"
 #include "palpate/study/session_store.h"
+#include "palpate/study/sim/fake_backend.h"
 #include "study_fixture.h"
 
 namespace palpate::study {
@@ -22,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing::TempDir;
+using testing::errorOf;
 
 std::string fileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -38,15 +39,6 @@ std::string storeBytes(const std::string& dir) {
     if (fs::exists(p)) all += fileBytes(p);
   }
   return all;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 class StoreTest : public ::testing::Test {
@@ -71,12 +63,12 @@ TEST_F(StoreTest, CreatesEveryTrialPendingWithWalAndForeignKeys) {
   }
   // Counterbalanced: the two participants see the objects in different orders.
   EXPECT_NE(trials[0].object, trials[6].object);
-  EXPECT_EQ(std::get<std::string>(store.query("PRAGMA journal_mode").rows[0][0]), "wal");
-  EXPECT_EQ(std::get<std::int64_t>(store.query("PRAGMA foreign_keys").rows[0][0]), 1);
+  EXPECT_EQ(std::get<std::string>(testing::sql(store, "PRAGMA journal_mode").rows[0][0]), "wal");
+  EXPECT_EQ(std::get<std::int64_t>(testing::sql(store, "PRAGMA foreign_keys").rows[0][0]), 1);
   EXPECT_EQ(store.integrityCheck(), "ok");
   EXPECT_EQ(store.definitionText(), testing::smallStudyYaml(2));
   // Foreign keys are enforced: a probe for a grasp of no pool is refused.
-  EXPECT_THROW(store.query("INSERT INTO selection_grasps VALUES(99, 0, 99, 1)"), Error);
+  EXPECT_THROW(testing::sql(store, "INSERT INTO selection_grasps VALUES(99, 0, 99, 1)"), Error);
 }
 
 TEST_F(StoreTest, CreatingTwiceIsRefused) {

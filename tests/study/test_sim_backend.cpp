@@ -7,10 +7,11 @@
 #include "palpate/core/error.h"
 #include "palpate/study/analysis.h"
 #include "palpate/study/backend_registry.h"
-#include "palpate/study/method_params.h"
+#include "palpate/core/method_params.h"
 #include "palpate/study/protocol.h"
 #include "palpate/study/scripted_participant.h"
-#include "palpate/study/sim_backend.h"
+#include "palpate/study/sim/sim_backend.h"
+#include "palpate/study/sim/simulation_backends.h"
 #include "study_fixture.h"
 
 namespace palpate::study {
@@ -64,6 +65,10 @@ TEST(MethodParams, ParsesTheStudyKeysAndRejectsUnknownOnes) {
   const auto d = methodParamsFromJson(nlohmann::json::object());
   EXPECT_EQ(d.saliency.normals.k, 50);
   EXPECT_EQ(d.selection.per_pose, 3);
+  EXPECT_EQ(d.selection.max_grasps, 0);  // no cap: the paper's n_a
+  EXPECT_EQ(methodParamsFromJson(nlohmann::json::parse(R"({"selection": {"max_grasps": 20}})"))
+                .selection.max_grasps,
+            20);
 
   auto message = [](const char* text) {
     try {
@@ -77,6 +82,22 @@ TEST(MethodParams, ParsesTheStudyKeysAndRejectsUnknownOnes) {
   EXPECT_THAT(message(R"({"pool": {"samples": -3}})"), HasSubstr("method.pool.samples"));
   EXPECT_THAT(message(R"({"selection": {"n_per_pose": 2.5}})"), HasSubstr("whole number"));
   EXPECT_THAT(message(R"({"grasping": {}})"), HasSubstr("method.grasping"));
+  // The squeeze force: the Hand-E's range, 20 N (its lowest setting) by default.
+  EXPECT_DOUBLE_EQ(d.probe.squeeze_force, 20.0);
+  EXPECT_TRUE(d.pool.centre_on_pads);
+  EXPECT_DOUBLE_EQ(
+      methodParamsFromJson(nlohmann::json::parse(R"({"probe": {"squeeze_force_n": 60}})"))
+          .probe.squeeze_force,
+      60.0);
+  EXPECT_THAT(message(R"({"probe": {"squeeze_force_n": 10}})"),
+              HasSubstr("method.probe.squeeze_force_n"));
+  EXPECT_THAT(message(R"({"probe": {"squeeze_force_n": 200}})"),
+              HasSubstr("method.probe.squeeze_force_n"));
+  for (const char* bad : {R"({"selection": {"max_grasps": 0}})", R"({"selection": {"max_grasps": -4}})",
+                          R"({"selection": {"max_grasps": 7.5}})",
+                          R"({"selection": {"max_grasps": "twenty"}})"}) {
+    EXPECT_THAT(message(bad), HasSubstr("method.selection.max_grasps")) << bad;
+  }
 }
 
 TEST(SimBackend, SourceRoundTripsTheObjectPoseExactly) {
@@ -96,6 +117,7 @@ TEST(SimBackend, SourceRoundTripsTheObjectPoseExactly) {
 
 TEST(SimBackend, IsRegisteredAndRejectsObjectsWithoutMesh) {
   TempDir dir;
+  registerSimulationBackends();
   const auto def = definition(dir, simStudyYaml(mugObject()));
   EXPECT_NE(makeTrialBackend("sim", def), nullptr);
   auto bad = def;
@@ -192,13 +214,45 @@ TEST(SimBackend, MugTrialRunsTheRealPipelineDeterministically) {
       EXPECT_GE(m.cosine_similarity, -1.0);
       EXPECT_LE(m.cosine_similarity, 1.0 + 1e-12);
     } else {
-      // Rim and handle grasps touch a thin line: fewer than 3 contact taxels on a pad gives no
-      // surface to describe, and that is said, not zero-filled.
+      // A pad without a contact point gives no surface to describe, and that is said, not
+      // zero-filled.
       EXPECT_THAT(m.missing_reason, HasSubstr("contact point"));
     }
   }
   EXPECT_EQ(with_entropy, static_cast<int>(metrics.size()));
   RecordProperty("probes_with_descriptor", with_cosine);
+}
+
+// The pads saturate per taxel, as the real array does: at the Hand-E's full 130 N a mug's pads
+// clip where the load is highest, and those probes are data at full scale, not faults.
+TEST(SimBackend, SaturatedTaxelsAreDataAtFullScaleNotAFault) {
+  TempDir dir;
+  const std::string yaml = simStudyYaml(mugObject());
+  const auto def = definition(dir, yaml.substr(0, yaml.find("objects:")) +
+                                       "method:\n  probe: {squeeze_force_n: 130}\n" +
+                                       yaml.substr(yaml.find("objects:")));
+  ASSERT_DOUBLE_EQ(simBackendParams(def).method.probe.squeeze_force, 130.0);
+  SimTrialBackend backend(def, simBackendParams(def));
+  const CaptureResult cap = backend.capture(request(def));
+  const GraspPool pool = backend.computePool(cap, 5);
+  ASSERT_GE(pool.grasps.size(), 10u);
+  const double full = PadGeometry{}.max_pressure_kpa;
+  int clipped_ok = 0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    const ProbeResult p = backend.probe(cap, pool.grasps[i], 2000 + i);
+    if (!p.ok) {
+      // A fault here is never the saturation: only a pad stuck at full scale everywhere is one.
+      EXPECT_THAT(p.fault, ::testing::Not(HasSubstr("saturated"))) << p.fault;
+      continue;
+    }
+    bool clipped = false;
+    for (const auto& pad : p.pads) {
+      clipped = clipped || (pad.pressure_kpa.array() >= 0.99 * full).any();
+      EXPECT_LE(pad.pressure_kpa.maxCoeff(), full + 1e-9);  // never above full scale
+    }
+    clipped_ok += clipped;
+  }
+  EXPECT_GT(clipped_ok, 0);
 }
 
 TEST(SimBackend, InjectedFaultsAreReportedWithTheirStep) {
@@ -248,6 +302,7 @@ TEST(SimBackend, OneTrialStudyCompletesOnTheSimulatedRobot) {
   const std::string yaml = testing::writeFile(dir / "study.yaml", simStudyYaml(mugObject()));
   SessionStore::create(dir / "store", loadStudyDefinition(yaml));
   SessionStore store(dir / "store");
+  registerSimulationBackends();
   auto backend = makeTrialBackend("sim", store.definition());
   ProtocolEngine engine(store, *backend);
   const RunSummary s =

@@ -1,4 +1,4 @@
-// Soak and fault drills on the simulated robot (issue 9 "Robustness"): the paper's 11-object x
+// Soak and fault drills on the simulated robot (docs/robustness.md): the paper's 11-object x
 // 2-trial study run headless through the sim backend (the real method), killed with SIGKILL 50
 // times at random moments and resumed, must end with the same store and the same analysis as an
 // uninterrupted run; and a study with every injectable fault completes with each fault recorded
@@ -22,6 +22,7 @@
 #include "palpate/study/protocol.h"
 #include "palpate/study/scripted_participant.h"
 #include "palpate/study/session_store.h"
+#include "palpate/study/sim/simulation_backends.h"
 #include "process_util.h"
 #include "study_fixture.h"
 
@@ -69,7 +70,7 @@ TEST(Soak, PaperStudyKilledFiftyTimesThenResumedEqualsAnUninterruptedRun) {
       StoreOptions ro;
       ro.read_only = true;
       SessionStore s(dir / "crashed", ro);
-      return std::get<std::int64_t>(s.query("SELECT COUNT(*) FROM sessions").rows[0][0]);
+      return std::get<std::int64_t>(testing::sql(s, "SELECT COUNT(*) FROM sessions").rows[0][0]);
     } catch (const std::exception&) {
       return 0;
     }
@@ -78,7 +79,8 @@ TEST(Soak, PaperStudyKilledFiftyTimesThenResumedEqualsAnUninterruptedRun) {
   int kills = 0;
   for (int k = 0; k < 50; ++k) {
     const std::int64_t before = sessions();
-    const pid_t pid = spawnPalpate(runArgs(dir / "crashed"));
+    const std::string log = dir / ("run_" + std::to_string(k) + ".log");
+    const pid_t pid = spawnPalpate(runArgs(dir / "crashed"), log);
     ASSERT_GT(pid, 0);
     int status = 0;
     bool exited = false;
@@ -89,7 +91,13 @@ TEST(Soak, PaperStudyKilledFiftyTimesThenResumedEqualsAnUninterruptedRun) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
-    if (exited) break;  // the study finished before this kill: nothing left to interrupt
+    if (exited) {
+      // The study finished before this kill: nothing left to interrupt. A run that failed is no
+      // finished study.
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+          << "run " << k << " after " << kills << " kills: " << std::ifstream(log).rdbuf();
+      break;
+    }
     // A random moment within about 2/100 of a run's work (mean 1/100): the 50 kills cover about
     // half a run (redone steps included), so that all of them land in a running study.
     const double delay_ms =
@@ -146,6 +154,7 @@ TEST(Soak, EveryInjectedFaultIsRecordedOnItsTrialAndNothingIsLost) {
       "objects:\n" + objects + "participants:\n  - id: P01\n");
   SessionStore::create(dir / "store", loadStudyDefinition(yaml));
   SessionStore store(dir / "store");
+  registerSimulationBackends();
   auto backend = makeTrialBackend("sim", store.definition());
   ProtocolEngine engine(store, *backend);
   RunOptions ro;
@@ -183,7 +192,8 @@ TEST(Soak, EveryInjectedFaultIsRecordedOnItsTrialAndNothingIsLost) {
   }
   // The empty capture is a fault event on the box's second trial (each faulted probe is one
   // too); its redo succeeded.
-  const auto faults = store.query(
+  const auto faults = testing::sql(
+      store,
       "SELECT o.name, e.payload_json FROM events e JOIN trials t ON t.id = e.trial_id "
       "JOIN objects o ON o.id = t.object_id WHERE e.kind = 'device_fault' AND e.payload_json "
       "LIKE '%capture%'");

@@ -17,7 +17,7 @@ using ::testing::HasSubstr;
 using testing::TempDir;
 
 // The message of the palpate::Error thrown by parsing `yaml`, or "" when it parses.
-std::string parseError(const std::string& yaml, const std::string& path = "/tmp/s.yaml") {
+std::string parseError(const std::string& yaml, const std::string& path = "s.yaml") {
   try {
     parseStudyDefinition(yaml, path);
   } catch (const Error& e) {
@@ -27,7 +27,7 @@ std::string parseError(const std::string& yaml, const std::string& path = "/tmp/
 }
 
 TEST(StudyDefinition, ParsesTheSmallStudyWithDefaults) {
-  const StudyDefinition d = parseStudyDefinition(testing::smallStudyYaml(2), "/tmp/s.yaml");
+  const StudyDefinition d = parseStudyDefinition(testing::smallStudyYaml(2), "s.yaml");
   EXPECT_EQ(d.title, "Test study");
   EXPECT_EQ(d.seed, 7u);
   EXPECT_EQ(d.trials_per_object, 2);
@@ -55,7 +55,7 @@ TEST(StudyDefinition, UnknownObjectInAnOrderNamesLineAndField) {
                            "  - id: P01\n"
                            "    object_order: [mug, teapot, apple]\n";
   const std::string e = parseError(yaml);
-  EXPECT_THAT(e, HasSubstr("/tmp/s.yaml:20"));
+  EXPECT_THAT(e, HasSubstr("s.yaml:20"));
   EXPECT_THAT(e, HasSubstr("participants[0].object_order"));
   EXPECT_THAT(e, HasSubstr("unknown object 'teapot'"));
 }
@@ -64,7 +64,7 @@ TEST(StudyDefinition, NegativeTrialsAreRejectedWithTheLine) {
   std::string yaml = testing::smallStudyYaml(1);
   yaml.replace(yaml.find("trials_per_object: 2"), 20, "trials_per_object: -1");
   const std::string e = parseError(yaml);
-  EXPECT_THAT(e, HasSubstr("/tmp/s.yaml:5:"));
+  EXPECT_THAT(e, HasSubstr("s.yaml:5:"));
   EXPECT_THAT(e, HasSubstr("field 'trials_per_object'"));
   EXPECT_THAT(e, HasSubstr("-1"));
 }
@@ -76,7 +76,7 @@ TEST(StudyDefinition, MissingMeshFileIsRejected) {
   const std::string e = parseError(yaml);
   EXPECT_THAT(e, HasSubstr("objects[2].mesh"));
   EXPECT_THAT(e, HasSubstr("no/such/apple.ply"));
-  EXPECT_THAT(e, HasSubstr("/tmp/s.yaml:17:"));
+  EXPECT_THAT(e, HasSubstr("s.yaml:17:"));
 }
 
 TEST(StudyDefinition, SimulatedObjectWithoutMeshIsRejected) {
@@ -91,7 +91,7 @@ TEST(StudyDefinition, DuplicateParticipantIsRejected) {
   const std::string e = parseError(yaml);
   EXPECT_THAT(e, HasSubstr("participants[1].id"));
   EXPECT_THAT(e, HasSubstr("duplicate participant 'P01'"));
-  EXPECT_THAT(e, HasSubstr("/tmp/s.yaml:20:"));
+  EXPECT_THAT(e, HasSubstr("s.yaml:20:"));
 }
 
 TEST(StudyDefinition, OtherMistakesAreNamed) {
@@ -163,7 +163,7 @@ TEST(BalancedLatinSquare, OddCountBalancesOverTwiceTheRows) {
 TEST(StudyDefinition, ObjectOrderFollowsCounterbalancingOrTheExplicitList) {
   StudyDefinition d = parseStudyDefinition(
       testing::smallStudyYaml(0) + "  - id: P01\n  - {id: P02, object_order: [apple, mug, box]}\n",
-      "/tmp/s.yaml");
+      "s.yaml");
   EXPECT_EQ(objectOrder(d, 0), (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(objectOrder(d, 1), (std::vector<int>{2, 0, 1}));
   d.counterbalance = Counterbalance::kNone;
@@ -171,7 +171,7 @@ TEST(StudyDefinition, ObjectOrderFollowsCounterbalancingOrTheExplicitList) {
 }
 
 TEST(StudyDefinition, PosesAreSeededAndWithinRange) {
-  const StudyDefinition d = parseStudyDefinition(testing::smallStudyYaml(1), "/tmp/s.yaml");
+  const StudyDefinition d = parseStudyDefinition(testing::smallStudyYaml(1), "s.yaml");
   const Pose a = objectPose(d, 1, 0), b = objectPose(d, 1, 0), c = objectPose(d, 1, 1);
   EXPECT_TRUE(a.isApprox(b, 0.0));
   EXPECT_FALSE(a.isApprox(c, 1e-6));

@@ -10,29 +10,13 @@
 #include <memory>
 #include <string>
 
-#include "palpate/study/fake_backend.h"
 #include "palpate/study/session_store.h"
+#include "palpate/study/sim/fake_backend.h"
 #include "palpate/study/study_definition.h"
 #include "palpate/widgets/study_controller.h"
+#include "temp_dir.h"
 
 namespace palpate::testing {
-
-class StudyTempDir {
- public:
-  StudyTempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "palpate-gui-XXXXXX").string();
-    path_ = ::mkdtemp(tmpl.data());
-  }
-  ~StudyTempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
 
 inline std::string guiStudyYaml(double latency_ms = 0.0, int objects = 1) {
   const std::string ycb = std::string(PALPATE_SAMPLES) + "/objects/ycb/";
@@ -58,7 +42,7 @@ inline std::string guiStudyYaml(double latency_ms = 0.0, int objects = 1) {
 }
 
 // A controller on a fresh store of guiStudyYaml, with the fake backend.
-inline std::unique_ptr<widgets::StudyController> makeStudy(const StudyTempDir& dir,
+inline std::unique_ptr<widgets::StudyController> makeStudy(const TempDir& dir,
                                                            double latency_ms = 0.0,
                                                            int objects = 1) {
   const std::string yaml = dir / "study.yaml";

@@ -16,9 +16,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A folder inside this test process's own temporary folder (tests/common/temp_dir.h).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(dir);
+  static const palpate::testing::TempDir root("palpate-widgets");
+  const fs::path dir = root.fsPath() / name;
   fs::create_directories(dir);
   return dir;
 }
@@ -162,7 +163,7 @@ TEST(GuiBinary, WithoutFilesItOpensTheSampleStudyEvenWithoutADisplay) {
 }
 
 TEST(GuiBinary, StudyReportRendersTheFig7PlotsHeadless) {
-  StudyTempDir dir;
+  TempDir dir;
   const std::string yaml = dir / "study.yaml";
   std::ofstream(yaml) << guiStudyYaml(0.0, 2);
   const std::string store = dir / "store", out = dir / "report";
@@ -182,7 +183,7 @@ TEST(GuiBinary, StudyReportRendersTheFig7PlotsHeadless) {
 
 TEST(GuiBinary, AutoRunTakesTheFirstTrialToTheSubjectAndTheStoreSaysSo) {
   PALPATE_REQUIRE_DISPLAY();
-  StudyTempDir dir;
+  TempDir dir;
   const std::string yaml = dir / "study.yaml";
   std::ofstream(yaml) << guiStudyYaml(0.0, 2);
   const std::string store = dir / "store", shot = dir / "subject.png";

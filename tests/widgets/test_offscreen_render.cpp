@@ -11,6 +11,7 @@
 #include "palpate/core/saliency.h"
 #include "palpate/widgets/offscreen_render.h"
 #include "palpate/widgets/palette.h"
+#include "temp_dir.h"
 #include "widget_test_util.h"
 
 namespace palpate::widgets {
@@ -74,6 +75,7 @@ TEST(OffscreenRender, SaliencyScreenshotOfTheSampleObjectIsNotBlankAndDiffersFro
   o.height = 360;
   const RenderedImage rgb = renderOffscreen(content, o);
   o.layer = ColorLayer::kSaliency;
+  o.depth_shading = false;  // the palette's exact colours (eye-dome lighting shades them)
   const RenderedImage sal = renderOffscreen(content, o);
   ASSERT_EQ(sal.width, 480);
   ASSERT_EQ(sal.height, 360);
@@ -83,7 +85,8 @@ TEST(OffscreenRender, SaliencyScreenshotOfTheSampleObjectIsNotBlankAndDiffersFro
   // The heat map's salient end (red) is in the saliency image only.
   EXPECT_TRUE(hasPixel(sal, heatColour(1.0)));
   EXPECT_FALSE(hasPixel(rgb, heatColour(1.0)));
-  const std::string path = ::testing::TempDir() + "palpate_saliency.png";
+  const palpate::testing::TempDir dir;
+  const std::string path = dir / "palpate_saliency.png";
   writePng(sal, path);
   const QImage back(QString::fromStdString(path));
   EXPECT_EQ(back.width(), 480);
@@ -104,6 +107,7 @@ TEST(OffscreenRender, LabelLayersUseThePaletteExactlyAndGreyForNoLabel) {
   o.height = 300;
   o.layer = ColorLayer::kRegions;
   o.point_size = 4;
+  o.depth_shading = false;  // the palette's exact colours (eye-dome lighting shades them)
   const RenderedImage img = renderOffscreen(content, o);
   EXPECT_TRUE(hasPixel(img, kNoLabelGrey));
   for (int l : {4, 5, 6, 7}) EXPECT_TRUE(hasPixel(img, labelColour(l))) << l;  // upper half

@@ -13,6 +13,7 @@
 #include "palpate/core/error.h"
 #include "palpate/widgets/comparison_panel.h"
 #include "palpate/widgets/comparison_plots.h"
+#include "temp_dir.h"
 
 namespace palpate::widgets {
 namespace {
@@ -42,9 +43,10 @@ Fig7Data fig7() {
   return d;
 }
 
+// A folder inside this test process's own temporary folder (tests/common/temp_dir.h).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(dir);
+  static const palpate::testing::TempDir root("palpate-widgets");
+  const fs::path dir = root.fsPath() / name;
   fs::create_directories(dir);
   return dir;
 }
@@ -92,7 +94,7 @@ TEST(Fig7, PlotsExportToNonEmptyPngPdfAndSvg) {
   std::string head(4, '\0');
   pdf.read(head.data(), 4);
   EXPECT_EQ(head, "%PDF");
-  EXPECT_THROW(exportPlot(&cosine, "/tmp/x.bmp"), Error);
+  EXPECT_THROW(exportPlot(&cosine, QString::fromStdString((dir / "x.bmp").string())), Error);
   EXPECT_THROW(exportPlot(&cosine, "/nonexistent-folder/x.png"), Error);
 }
 

@@ -15,7 +15,8 @@
 
 #include "palpate/core/error.h"
 #include "palpate/study/backend_registry.h"
-#include "palpate/study/fake_backend.h"
+#include "palpate/study/sim/fake_backend.h"
+#include "palpate/study/sim/simulation_backends.h"
 #include "palpate/widgets/cloud_view.h"
 #include "palpate/widgets/grasp_list_model.h"
 #include "palpate/widgets/operator_panel.h"
@@ -32,7 +33,7 @@ namespace palpate::widgets {
 namespace {
 
 using palpate::testing::makeStudy;
-using palpate::testing::StudyTempDir;
+using palpate::testing::TempDir;
 using study::SubjectEventKind;
 using study::TrialStatus;
 using study::TrialStep;
@@ -57,7 +58,7 @@ TrialScene runToSubject(StudyController& c, std::int64_t trial) {
 }
 
 TEST(StudyController, PipelineRunsInAWorkerAndStopsAtTheSubject) {
-  StudyTempDir dir;
+  TempDir dir;
   auto c = makeStudy(dir);
   const std::int64_t trial = firstTrial(*c);
   QSignalSpy progress(c.get(), &StudyController::progress);
@@ -95,7 +96,7 @@ TEST(StudyController, PipelineRunsInAWorkerAndStopsAtTheSubject) {
 }
 
 TEST(StudyController, CancelStopsThePipelineBeforeTheSubject) {
-  StudyTempDir dir;
+  TempDir dir;
   auto c = makeStudy(dir, /*latency_ms=*/300);
   const std::int64_t trial = firstTrial(*c);
   QSignalSpy done(c.get(), &StudyController::finished);
@@ -111,7 +112,7 @@ TEST(StudyController, CancelStopsThePipelineBeforeTheSubject) {
 // buttons; the store must hold exactly these events, in this order.
 TEST(StudyMode, SubjectClicksAreCommittedToTheStoreInOrder) {
   PALPATE_REQUIRE_DISPLAY();
-  StudyTempDir dir;
+  TempDir dir;
   auto c = makeStudy(dir);
   const std::int64_t trial = firstTrial(*c);
   const TrialScene scene = runToSubject(*c, trial);
@@ -194,11 +195,9 @@ TEST(StudyMode, SubjectClicksAreCommittedToTheStoreInOrder) {
 
   // Exactly those events, in order (clicks do not move the camera: one view change, the drag).
   EXPECT_EQ(c->store().subjectEvents(trial), want);
-  const study::SqlTable views =
-      c->store().query("SELECT payload_json FROM events WHERE kind = 'view_change'");
-  ASSERT_EQ(views.rows.size(), 1u);
-  const auto payload = nlohmann::json::parse(std::get<std::string>(views.rows[0][0]));
-  const auto m = payload.at("base_from_view").get<std::vector<double>>();
+  const std::vector<study::EventRow> views = c->store().events("view_change", trial);
+  ASSERT_EQ(views.size(), 1u);
+  const auto m = views[0].payload.at("base_from_view").get<std::vector<double>>();
   ASSERT_EQ(m.size(), 16u);
   for (int r = 0; r < 4; ++r) {
     for (int col = 0; col < 4; ++col) EXPECT_NEAR(m[4 * r + col], camera.matrix()(r, col), 1e-9);
@@ -232,7 +231,7 @@ void confirmFirstPicks(StudyController& c, std::int64_t trial, const TrialScene&
 }
 
 TEST(StudyController, ExecutionShowsEveryProbeAndTheResults) {
-  StudyTempDir dir;
+  TempDir dir;
   auto c = makeStudy(dir);
   const std::int64_t trial = firstTrial(*c);
   const TrialScene scene = runToSubject(*c, trial);
@@ -274,7 +273,7 @@ TEST(StudyController, ExecutionShowsEveryProbeAndTheResults) {
 }
 
 TEST(StudyController, AbortPausesExecutionAndItResumesWhereItStood) {
-  StudyTempDir dir;
+  TempDir dir;
   auto c = makeStudy(dir, /*latency_ms=*/40);
   const std::int64_t trial = firstTrial(*c);
   const TrialScene scene = runToSubject(*c, trial);
@@ -303,10 +302,11 @@ TEST(StudyController, AbortPausesExecutionAndItResumesWhereItStood) {
 }
 
 TEST(StudyBackend, FallsBackToFakeOnlyWhenTheBackendIsNotRegistered) {
-  StudyTempDir dir;
+  TempDir dir;
   const std::string yaml = dir / "study.yaml";
   std::ofstream(yaml) << palpate::testing::guiStudyYaml();
   const study::StudyDefinition def = study::loadStudyDefinition(yaml);
+  study::registerSimulationBackends();  // "fake" is the fallback
   const OpenedBackend missing = openStudyBackend(def, "no_such_backend_here");
   ASSERT_TRUE(missing.backend);
   EXPECT_EQ(missing.backend->name(), "fake");

@@ -78,7 +78,7 @@ TEST(StudyResults, Fig7RowsBecomeCosineBarsAndEntropyPairs) {
 }
 
 TEST(StudyResults, ReportPlotsAreWrittenHeadlessFromAFinishedStudy) {
-  palpate::testing::StudyTempDir dir;
+  palpate::testing::TempDir dir;
   const std::string yaml = dir / "study.yaml";
   std::ofstream(yaml) << palpate::testing::guiStudyYaml(0.0, 2);
   const study::StudyDefinition def = study::loadStudyDefinition(yaml);

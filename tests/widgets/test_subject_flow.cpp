@@ -173,25 +173,23 @@ TEST(SubjectFlow, SyntheticClicksProduceExactlyTheseEventsInOrder) {
   const int n_a = 3;
   selection.begin(n_a);
 
-  auto clickGlyph = [&](int row) {
-    ScreenPicker picker;
-    picker.setGlyphs(view.scene()->glyphShapes());
-    const Eigen::Vector2d c = picker.projectedHandles(view.projection())[row];
-    QTest::mouseClick(
-        view.renderWidget(), Qt::LeftButton, Qt::NoModifier,
-        QPoint(static_cast<int>(std::lround(c.x())), static_cast<int>(std::lround(c.y()))));
+  view.render();
+  const auto anchors = view.visibleAnchors();
+  auto pixel = [&](int row) {
+    const Eigen::Vector2d& c = anchors[static_cast<std::size_t>(row)];
+    return QPoint(static_cast<int>(std::lround(c.x())), static_cast<int>(std::lround(c.y())));
   };
-  // Rows whose projected centres are well apart, so integer clicks are unambiguous.
-  ScreenPicker picker;
-  picker.setGlyphs(view.scene()->glyphShapes());
+  auto clickGlyph = [&](int row) {
+    QTest::mouseClick(view.renderWidget(), Qt::LeftButton, Qt::NoModifier, pixel(row));
+  };
+  // Rows whose visible marker wins its integer pixel by a margin, so clicks are unambiguous.
   std::vector<int> rows;
-  const auto centres = picker.projectedHandles(view.projection());
   for (int r = 0; r < model.rowCount() && rows.size() < 3; ++r) {
-    bool apart = true;
-    for (int q = 0; q < model.rowCount(); ++q) {
-      if (q != r && (centres[r] - centres[q]).norm() < 6.0) apart = false;
+    if (anchors[static_cast<std::size_t>(r)].hasNaN()) continue;
+    const auto c = view.candidatesAt(pixel(r));
+    if (!c.empty() && c[0].index == r && (c.size() == 1 || c[1].distance_px > c[0].distance_px + 2.0)) {
+      rows.push_back(r);
     }
-    if (apart) rows.push_back(r);
   }
   ASSERT_EQ(rows.size(), 3u);
   const int a = model.grasps()[rows[0]].id, b = model.grasps()[rows[1]].id,

@@ -1,16 +1,24 @@
 #include "palpate/widgets/cloud_scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
+
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <vtkActor.h>
 #include <vtkActor2D.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkEDLShading.h>
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkLookupTable.h>
+#include <vtkMath.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -18,23 +26,23 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkRenderStepsPass.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "grasp_layers.h"
 #include "palpate/core/error.h"
 #include "palpate/widgets/palette.h"
+#include "surface_shading.h"
 
 namespace palpate::widgets {
 namespace {
 
-// Fig. 6 / Fig. 3 colours (0-1 RGB).
-constexpr double kPoolColour[3] = {0.80, 0.80, 0.80};
-constexpr double kSubjectColour[3] = {0.10, 0.85, 0.20};
-constexpr double kAlgorithmColour[3] = {0.15, 0.35, 1.00};
-constexpr double kHoverColour[3] = {1.00, 0.85, 0.00};
+// Fig. 3 colours.
 constexpr Rgb8 kRegionPoseColour{0, 200, 0};
 constexpr Rgb8 kSupervoxelPoseColour{0, 80, 255};
 
@@ -46,45 +54,43 @@ vtkSmartPointer<vtkUnsignedCharArray> colourArray(const char* name, std::size_t 
   return a;
 }
 
-// Lines from a flat list of segment end points (2k, 2k+1).
-void fillLines(vtkPolyData* poly, const std::vector<Eigen::Vector3d>& ends) {
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(ends.size()));
-  for (std::size_t i = 0; i < ends.size(); ++i) {
-    points->SetPoint(static_cast<vtkIdType>(i), ends[i].data());
-  }
-  vtkNew<vtkCellArray> lines;
-  lines->AllocateExact(static_cast<vtkIdType>(ends.size() / 2),
-                       static_cast<vtkIdType>(ends.size()));
-  for (std::size_t i = 0; i + 1 < ends.size(); i += 2) {
-    const vtkIdType ids[2] = {static_cast<vtkIdType>(i), static_cast<vtkIdType>(i + 1)};
-    lines->InsertNextCell(2, ids);
-  }
-  poly->SetPoints(points);
-  poly->SetLines(lines);
-  poly->Modified();
-}
+constexpr double kBackground[3] = {0.16, 0.17, 0.20};
+// The object fills this share of the view's height or width when framed.
+constexpr double kFrameFill = 0.85;
+// Automatic point size: this many times the projected point spacing (squares of that side
+// overlap their neighbours on an irregular cloud), within [kMinPointPx, kMaxPointPx].
+constexpr double kSpacingToSize = 1.3;
+constexpr double kMinPointPx = 2.0, kMaxPointPx = 9.0;
+// Points kept for framing and spacing (a deterministic stride over the finite points).
+constexpr std::size_t kSamplePoints = 4000;
 
-struct LineLayer {
-  vtkNew<vtkPolyData> poly;
-  vtkNew<vtkPolyDataMapper> mapper;
-  vtkNew<vtkActor> actor;
-  LineLayer(const double colour[3], double width) {
-    mapper->SetInputData(poly);
-    mapper->ScalarVisibilityOff();
-    actor->SetMapper(mapper);
-    actor->GetProperty()->SetColor(colour[0], colour[1], colour[2]);
-    actor->GetProperty()->SetLineWidth(static_cast<float>(width));
-    actor->GetProperty()->LightingOff();
-    actor->PickableOff();
+// Median nearest-neighbour distance over up to 1000 points of the cloud (m); 0 for < 2 points.
+double medianSpacing(const Cloud& cloud, const std::vector<int>& finite) {
+  if (finite.size() < 2) return 0.0;
+  auto pts = std::make_shared<Cloud>();
+  pts->reserve(finite.size());
+  for (int i : finite) pts->push_back(cloud[static_cast<std::size_t>(i)]);
+  pcl::KdTreeFLANN<PointT> tree;
+  tree.setInputCloud(pts);
+  const std::size_t step = std::max<std::size_t>(1, finite.size() / 1000);
+  std::vector<double> d;
+  pcl::Indices idx(2);
+  std::vector<float> sq(2);
+  for (std::size_t i = 0; i < pts->size(); i += step) {
+    if (tree.nearestKSearch((*pts)[i], 2, idx, sq) == 2 && sq[1] > 0.0f) {
+      d.push_back(std::sqrt(static_cast<double>(sq[1])));
+    }
   }
-};
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
 
 }  // namespace
 
 struct CloudScene::Impl {
   vtkSmartPointer<vtkRenderer> renderer;
+  vtkSmartPointer<vtkRenderer> overlay;  // `renderer` itself or a second layer (overlayFor)
   // Cloud.
   vtkNew<vtkPolyData> cloud_poly;
   vtkNew<vtkPolyDataMapper> cloud_mapper;
@@ -95,21 +101,64 @@ struct CloudScene::Impl {
   bool has_cloud = false;
   ColorLayer layer = ColorLayer::kRgb;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  CloudPtr samples = std::make_shared<Cloud>();       // for framing
+  CloudPtr finite_cloud = std::make_shared<Cloud>();  // for the occluder
+  double spacing = 0.0;                               // m
+  double point_size = 0.0;                            // px, 0 = automatic
+  double drawn_point_size = 3.0;
+  std::uint64_t cloud_generation = 0;
+  vtkNew<vtkRenderStepsPass> steps;
+  vtkNew<vtkEDLShading> edl;
+  bool depth_shading = true;
+  detail::SurfaceShading shading;  // headlight shading through normals (interactive view)
+  vtkNew<vtkCallbackCommand> on_start;
+  unsigned long on_start_tag = 0;
+  // Camera-dependent state: the occluder (mutable cache) and the dimmed markers.
+  struct OccluderKey {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+    int w = 0, h = 0;
+    std::uint64_t generation = ~0ull;
+    double splat = 0.0;
+    bool operator==(const OccluderKey& o) const {
+      return m == o.m && w == o.w && h == o.h && generation == o.generation && splat == o.splat;
+    }
+  };
+  mutable OccluderKey occluder_key;
+  mutable DepthOccluder occluder_cache;
+  std::vector<char> dimmed;
   // Overlays.
   vtkNew<vtkPolyData> poses_poly;
   vtkNew<vtkPolyDataMapper> poses_mapper;
   vtkNew<vtkActor> poses_actor;
-  // Width 1: wider lines take a geometry-shader path that costs ~0.5 ms per glyph on Mesa's
-  // software renderer (measured: 500 glyphs at 1.5 px, 240 ms a frame; at 1 px, 3 ms).
-  LineLayer pool{kPoolColour, 1.0};
-  LineLayer algorithm{kAlgorithmColour, 5.0};  // under the subject's, so overlaps show both
-  LineLayer subject{kSubjectColour, 3.0};
-  LineLayer hover{kHoverColour, 4.0};
+  detail::GraspLayers grasp_layers;
   std::vector<GlyphShape> glyphs;
+  std::vector<Grasp> grasps;
+  GripperOutline outline;
+  pcl::KdTreeFLANN<PointT> tree;  // on finite_cloud, for snapping contacts
   std::vector<std::uint8_t> states;
   bool visible[5] = {true, true, true, true, true};
 
-  explicit Impl(vtkRenderer* r) : renderer(r) {
+  // The overlays (grasps, poses) go on a second layer of the renderer's window, sharing camera and
+  // depth but not the eye-dome lighting, which shades thin lines dark. Not in a Qt widget's window
+  // (vtkGenericOpenGLRenderWindow): there the second layer drawn after the EDL pass never reaches
+  // the widget's frame (VTK 9.1, Qt 5.15, Mesa: the grasps vanished), so CloudView draws
+  // everything on one layer without EDL. Without a window, one layer too.
+  static vtkRenderer* overlayFor(vtkRenderer* r) {
+    vtkRenderWindow* w = r->GetRenderWindow();
+    if (!w || w->IsA("vtkGenericOpenGLRenderWindow")) return r;
+    vtkRenderer* o = vtkRenderer::New();
+    o->SetLayer(r->GetLayer() + 1);
+    o->SetPreserveColorBuffer(1);
+    o->SetPreserveDepthBuffer(1);
+    o->InteractiveOff();
+    o->SetActiveCamera(r->GetActiveCamera());
+    w->SetNumberOfLayers(std::max(w->GetNumberOfLayers(), r->GetLayer() + 2));
+    w->AddRenderer(o);
+    return o;
+  }
+
+  explicit Impl(vtkRenderer* r) : renderer(r), overlay(overlayFor(r)), grasp_layers(overlay) {
+    if (overlay.Get() != r) overlay->UnRegister(nullptr);  // New() above; the smart pointer owns it
     cloud_mapper->SetInputData(cloud_poly);
     cloud_mapper->SetScalarModeToUsePointFieldData();
     cloud_actor->SetMapper(cloud_mapper);
@@ -145,15 +194,134 @@ struct CloudScene::Impl {
     poses_actor->GetProperty()->LightingOff();
 
     renderer->AddActor(cloud_actor);
-    renderer->AddActor(poses_actor);
-    renderer->AddActor(pool.actor);
-    renderer->AddActor(algorithm.actor);
-    renderer->AddActor(subject.actor);
-    renderer->AddActor(hover.actor);
+    overlay->AddActor(poses_actor);
     renderer->AddActor2D(color_bar);
     // Plain background: with a gradient, QVTKOpenGLNativeWidget (VTK 9.1, Qt 5.15, Mesa) draws
     // the background over the geometry and the view shows nothing else.
-    renderer->SetBackground(0.16, 0.17, 0.20);
+    renderer->SetBackground(kBackground[0], kBackground[1], kBackground[2]);
+    grasp_layers.setBackground(kBackground);
+    edl->SetDelegatePass(steps);
+    renderer->SetPass(edl);
+  }
+
+  // The camera's clipping range over the cloud and the overlays (the shared camera's range must
+  // hold both layers; the renderer's own reset sees only the cloud).
+  void resetClipping() {
+    if (overlay.Get() == renderer.Get()) {
+      renderer->ResetCameraClippingRange();
+      return;
+    }
+    double a[6], b[6];
+    renderer->ComputeVisiblePropBounds(a);
+    overlay->ComputeVisiblePropBounds(b);
+    if (!vtkMath::AreBoundsInitialized(b)) {
+      renderer->ResetCameraClippingRange();
+      return;
+    }
+    if (!vtkMath::AreBoundsInitialized(a)) std::copy(b, b + 6, a);
+    for (int k = 0; k < 3; ++k) {
+      a[2 * k] = std::min(a[2 * k], b[2 * k]);
+      a[2 * k + 1] = std::max(a[2 * k + 1], b[2 * k + 1]);
+    }
+    renderer->ResetCameraClippingRange(a);
+  }
+
+  // Pixels per metre at the focal distance for a viewport height of h px.
+  double pixelsPerMetre(int h) const {
+    vtkCamera* cam = renderer->GetActiveCamera();
+    if (cam->GetParallelProjection()) return h / (2.0 * cam->GetParallelScale());
+    const double half = 0.5 * cam->GetViewAngle() * M_PI / 180.0;
+    return h / (2.0 * cam->GetDistance() * std::tan(half));
+  }
+
+  void updatePointSize(int h) {
+    double size = point_size;
+    if (size <= 0.0) {
+      size = spacing > 0.0 ? std::clamp(kSpacingToSize * spacing * pixelsPerMetre(h), kMinPointPx,
+                                        kMaxPointPx)
+                           : 3.0;
+    }
+    drawn_point_size = size;
+    cloud_actor->GetProperty()->SetPointSize(static_cast<float>(size));
+  }
+
+  void updateDimmed(int w, int h, const CloudScene& self) {
+    if (glyphs.empty() || !has_cloud) return;
+    const DepthOccluder& occ = self.occluder(w, h);
+    std::vector<char> dim(glyphs.size(), 0);
+    for (std::size_t i = 0; i < glyphs.size(); ++i) {
+      dim[i] = !occ.visible(glyphs[i].contacts[0]) && !occ.visible(glyphs[i].contacts[1]);
+    }
+    if (dim != dimmed) {
+      dimmed = std::move(dim);
+      grasp_layers.setDimmed(dimmed);
+    }
+  }
+
+  double aspect() const {
+    if (renderer->GetRenderWindow()) {
+      const int* size = renderer->GetSize();
+      if (size[0] > 0 && size[1] > 0) return static_cast<double>(size[0]) / size[1];
+    }
+    return 4.0 / 3.0;
+  }
+
+  // Places the camera on `back` (unit, focal point to camera) so that the object's points fill
+  // kFrameFill of the view: for a point at lateral offsets (x, y) and height z towards the
+  // camera, the camera distance D must satisfy |x| <= tx (D - z) and |y| <= ty (D - z). Two
+  // passes re-centre the focal point on the projected extent.
+  void frame(const Eigen::Vector3d& back_in, const Eigen::Vector3d& up_in) {
+    vtkCamera* cam = renderer->GetActiveCamera();
+    const Eigen::Vector3d back = back_in.normalized();
+    const Eigen::Vector3d up = (up_in - up_in.dot(back) * back).normalized();
+    const Eigen::Vector3d right = up.cross(back);
+    Eigen::Vector3d focal = centre;
+    if (samples->empty()) {
+      const Eigen::Vector3d pos = focal + back;
+      cam->SetFocalPoint(focal.data());
+      cam->SetPosition(pos.data());
+      cam->SetViewUp(up.data());
+      renderer->ResetCamera();
+      return;
+    }
+    const double ty = std::tan(0.5 * cam->GetViewAngle() * M_PI / 180.0) * kFrameFill;
+    const double tx = ty * aspect();
+    double distance = 1.0;
+    for (int pass = 0; pass < 3; ++pass) {
+      double need = 0.0, zmax = -std::numeric_limits<double>::infinity();
+      for (const PointT& p : *samples) {
+        const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - focal;
+        const double x = q.dot(right), y = q.dot(up), z = q.dot(back);
+        need = std::max({need, z + std::abs(x) / tx, z + std::abs(y) / ty});
+        zmax = std::max(zmax, z);
+      }
+      distance = std::max(need, zmax + 1e-3);
+      if (pass == 2) break;
+      // Re-centre: the mean of the extreme projected offsets (as tangents) at that distance.
+      double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+      for (const PointT& p : *samples) {
+        const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - focal;
+        const double dz = distance - q.dot(back);
+        xmin = std::min(xmin, q.dot(right) / dz);
+        xmax = std::max(xmax, q.dot(right) / dz);
+        ymin = std::min(ymin, q.dot(up) / dz);
+        ymax = std::max(ymax, q.dot(up) / dz);
+      }
+      focal += distance * (0.5 * (xmin + xmax) * right + 0.5 * (ymin + ymax) * up);
+    }
+    const Eigen::Vector3d pos = focal + distance * back;
+    cam->SetFocalPoint(focal.data());
+    cam->SetPosition(pos.data());
+    cam->SetViewUp(up.data());
+    if (cam->GetParallelProjection()) {
+      double half = 0.0;
+      for (const PointT& p : *samples) {
+        const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - focal;
+        half = std::max({half, std::abs(q.dot(up)), std::abs(q.dot(right)) / aspect()});
+      }
+      cam->SetParallelScale(std::max(half, 1e-3) / kFrameFill);
+    }
+    resetClipping();
   }
 
   void applyLayer() {
@@ -176,48 +344,69 @@ struct CloudScene::Impl {
     color_bar->SetVisibility(has_cloud && layer == ColorLayer::kSaliency &&
                              visible[static_cast<int>(Overlay::kColorBar)]);
     poses_actor->SetVisibility(visible[static_cast<int>(Overlay::kTactilePoses)]);
-    pool.actor->SetVisibility(visible[static_cast<int>(Overlay::kPool)]);
-    subject.actor->SetVisibility(visible[static_cast<int>(Overlay::kSubjectPicks)]);
-    algorithm.actor->SetVisibility(visible[static_cast<int>(Overlay::kAlgorithmPicks)]);
-    // Hover helps the subject aim; it follows the pool's visibility.
-    hover.actor->SetVisibility(visible[static_cast<int>(Overlay::kPool)]);
-  }
-
-  void rebuildGlyphs() {
-    std::vector<Eigen::Vector3d> pool_ends, subject_ends, algorithm_ends, hover_ends;
-    const bool show_algorithm = visible[static_cast<int>(Overlay::kAlgorithmPicks)];
-    for (std::size_t i = 0; i < glyphs.size(); ++i) {
-      const std::uint8_t s = states[i];
-      const auto& seg = glyphs[i].segments;
-      // A glyph in a highlighted state is not drawn in the pool's grey underneath. Algorithm
-      // picks hidden (subject mode) look like any pool grasp.
-      const bool algorithm_drawn = (s & kGlyphAlgorithm) && show_algorithm;
-      if (s & kGlyphHovered) hover_ends.insert(hover_ends.end(), seg.begin(), seg.end());
-      if (s & kGlyphSubject) subject_ends.insert(subject_ends.end(), seg.begin(), seg.end());
-      if (algorithm_drawn) algorithm_ends.insert(algorithm_ends.end(), seg.begin(), seg.end());
-      if (!(s & (kGlyphSubject | kGlyphHovered)) && !algorithm_drawn) {
-        pool_ends.insert(pool_ends.end(), seg.begin(), seg.end());
-      }
-    }
-    fillLines(pool.poly, pool_ends);
-    fillLines(subject.poly, subject_ends);
-    fillLines(algorithm.poly, algorithm_ends);
-    fillLines(hover.poly, hover_ends);
+    grasp_layers.setVisibility(visible[static_cast<int>(Overlay::kPool)],
+                               visible[static_cast<int>(Overlay::kSubjectPicks)],
+                               visible[static_cast<int>(Overlay::kAlgorithmPicks)]);
   }
 };
 
-CloudScene::CloudScene(vtkRenderer* renderer) : impl_(std::make_unique<Impl>(renderer)) {
+CloudScene::CloudScene(vtkRenderer* renderer) {
   PALPATE_CHECK(renderer != nullptr, "CloudScene needs a renderer");
+  impl_ = std::make_unique<Impl>(renderer);
+  Impl& d = *impl_;
+  d.on_start->SetClientData(this);
+  d.on_start->SetCallback([](vtkObject* caller, unsigned long, void* self, void*) {
+    auto* r = static_cast<vtkRenderer*>(caller);
+    const int* size = r->GetSize();
+    static_cast<CloudScene*>(self)->updateForCamera(size[0], size[1]);
+  });
+  d.on_start_tag = d.renderer->AddObserver(vtkCommand::StartEvent, d.on_start);
 }
 
 CloudScene::~CloudScene() {
   Impl& d = *impl_;
-  for (vtkActor* a : {d.cloud_actor.Get(), d.poses_actor.Get(), d.pool.actor.Get(),
-                      d.algorithm.actor.Get(), d.subject.actor.Get(), d.hover.actor.Get()}) {
-    d.renderer->RemoveActor(a);
-  }
+  d.renderer->RemoveObserver(d.on_start_tag);
+  d.renderer->RemoveActor(d.cloud_actor);
+  d.overlay->RemoveActor(d.poses_actor);
   d.renderer->RemoveActor2D(d.color_bar);
+  if (vtkRenderWindow* w = d.renderer->GetRenderWindow()) {
+    d.edl->ReleaseGraphicsResources(w);
+    if (d.overlay.Get() != d.renderer.Get()) w->RemoveRenderer(d.overlay);
+  }
+  d.renderer->SetPass(nullptr);
 }
+
+void CloudScene::updateForCamera(int width, int height) {
+  Impl& d = *impl_;
+  if (width <= 0 || height <= 0) return;
+  d.resetClipping();
+  d.updatePointSize(height);
+  d.updateDimmed(width, height, *this);
+  double eye[3];
+  d.renderer->GetActiveCamera()->GetPosition(eye);
+  d.shading.faceCamera(Eigen::Vector3d(eye[0], eye[1], eye[2]));
+}
+
+const DepthOccluder& CloudScene::occluder(int width, int height) const {
+  Impl& d = *impl_;
+  const ViewProjection view = projection(width, height);
+  Impl::OccluderKey key;
+  key.m = view.world_to_ndc;
+  key.w = width;
+  key.h = height;
+  key.generation = d.has_cloud ? d.cloud_generation : ~0ull - 1;
+  key.splat = 0.5 * d.drawn_point_size + 0.5;
+  if (!(key == d.occluder_key)) {
+    d.occluder_key = key;
+    d.occluder_cache = d.has_cloud ? DepthOccluder(*d.finite_cloud, view, key.splat,
+                                                   std::max(0.004, 3.0 * d.spacing))
+                                   : DepthOccluder();
+  }
+  return d.occluder_cache;
+}
+
+int CloudScene::markerRebuilds() const { return impl_->grasp_layers.rebuilds().markers; }
+int CloudScene::outlineRebuilds() const { return impl_->grasp_layers.rebuilds().outlines; }
 
 vtkRenderer* CloudScene::renderer() const { return impl_->renderer; }
 
@@ -244,15 +433,12 @@ void CloudScene::setCloud(CloudConstPtr cloud, const PointLayers& layers) {
   points->SetDataTypeToFloat();
   points->SetNumberOfPoints(static_cast<vtkIdType>(n));
   auto rgb = colourArray("rgb", n);
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const PointT& p = (*cloud)[static_cast<std::size_t>(kept[k])];
     points->SetPoint(static_cast<vtkIdType>(k), p.x, p.y, p.z);
     const unsigned char c[3] = {p.r, p.g, p.b};
     rgb->SetTypedTuple(static_cast<vtkIdType>(k), c);
-    sum += Eigen::Vector3d(p.x, p.y, p.z);
   }
-  d.centre = sum / static_cast<double>(n);
   // One vertex cell per point, built in one go (offsets 0..n, connectivity 0..n-1).
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfValues(static_cast<vtkIdType>(n + 1));
@@ -289,6 +475,30 @@ void CloudScene::setCloud(CloudConstPtr cloud, const PointLayers& layers) {
   d.cloud_poly->ShallowCopy(poly);
   d.layers = layers;
   d.has_cloud = true;
+  ++d.cloud_generation;
+  d.finite_cloud = std::make_shared<Cloud>();
+  d.finite_cloud->reserve(n);
+  for (int i : kept) d.finite_cloud->push_back((*cloud)[static_cast<std::size_t>(i)]);
+  d.samples = std::make_shared<Cloud>();
+  const std::size_t stride = std::max<std::size_t>(1, n / kSamplePoints);
+  for (std::size_t k = 0; k < n; k += stride) d.samples->push_back((*d.finite_cloud)[k]);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const PointT& p : *d.finite_cloud) {
+    lo = lo.cwiseMin(Eigen::Vector3d(p.x, p.y, p.z));
+    hi = hi.cwiseMax(Eigen::Vector3d(p.x, p.y, p.z));
+  }
+  d.centre = 0.5 * (lo + hi);  // the box centre: what framing starts from
+  d.spacing = medianSpacing(*cloud, kept);
+  d.tree.setInputCloud(d.finite_cloud);
+  d.shading.setCloud(*d.finite_cloud, d.cloud_poly, d.cloud_actor);
+  if (!d.grasps.empty()) {
+    // The markers' contacts are snapped to this cloud: rebuild them (not a hover change).
+    const std::vector<Grasp> grasps = d.grasps;
+    const std::vector<std::uint8_t> states = d.states;
+    setGrasps(grasps, d.outline);
+    setGlyphStates(states);
+  }
   if (!layers.has(d.layer)) d.layer = ColorLayer::kRgb;
   d.applyLayer();
 }
@@ -309,8 +519,30 @@ bool CloudScene::hasLayer(ColorLayer layer) const {
   return impl_->has_cloud && impl_->layers.has(layer);
 }
 void CloudScene::setPointSize(double pixels) {
-  impl_->cloud_actor->GetProperty()->SetPointSize(static_cast<float>(pixels));
+  if (!(pixels >= 0.0)) {
+    throw Error("point size must be >= 0 px (0 = from the cloud's spacing)");
+  }
+  impl_->point_size = pixels;
+  if (pixels > 0.0) impl_->drawn_point_size = pixels;
+  impl_->cloud_actor->GetProperty()->SetPointSize(
+      static_cast<float>(pixels > 0.0 ? pixels : impl_->drawn_point_size));
 }
+double CloudScene::pointSize() const { return impl_->drawn_point_size; }
+double CloudScene::pointSpacing() const { return impl_->spacing; }
+
+void CloudScene::setDepthShading(bool on) {
+  Impl& d = *impl_;
+  d.depth_shading = on;
+  d.renderer->SetPass(on ? static_cast<vtkRenderPass*>(d.edl.Get()) : nullptr);
+}
+bool CloudScene::depthShading() const { return impl_->depth_shading; }
+
+void CloudScene::setSurfaceShading(bool on) {
+  Impl& d = *impl_;
+  d.shading.setEnabled(on);
+  if (d.has_cloud) d.shading.setCloud(*d.finite_cloud, d.cloud_poly, d.cloud_actor);
+}
+bool CloudScene::surfaceShading() const { return impl_->shading.enabled(); }
 
 void CloudScene::setTactilePoses(const std::vector<TactilePose>& poses) {
   Impl& d = *impl_;
@@ -335,7 +567,7 @@ void CloudScene::setTactilePoses(const std::vector<TactilePose>& poses) {
     colours->SetTypedTuple(cell++, dim.data());
     colours->SetTypedTuple(cell++, dim.data());
   }
-  fillLines(d.poses_poly, ends);
+  detail::fillLines(d.poses_poly, ends);
   d.poses_poly->GetCellData()->SetScalars(colours);
 }
 
@@ -343,10 +575,38 @@ void CloudScene::setGrasps(const std::vector<Grasp>& grasps, const GripperOutlin
   Impl& d = *impl_;
   d.glyphs.clear();
   d.glyphs.reserve(grasps.size());
-  for (const Grasp& g : grasps) d.glyphs.push_back(gripperGlyph(g, outline));
+  d.grasps = grasps;
+  d.outline = outline;
+  pcl::Indices near;
+  std::vector<float> sq;
+  std::vector<int> idx;
+  for (const Grasp& g : grasps) {
+    GlyphShape glyph = gripperGlyph(g, outline);
+    if (d.has_cloud) {
+      const double r =
+          std::sqrt(std::pow(0.5 * outline.pad_length, 2) + std::pow(0.5 * outline.pad_width, 2) +
+                    std::pow(0.5 * g.width + 0.005, 2));
+      PointT q;
+      q.getVector3fMap() = g.position().cast<float>();
+      d.tree.radiusSearch(q, r, near, sq);
+      idx.assign(near.begin(), near.end());
+      snapContacts(glyph, g, *d.finite_cloud, idx, outline);
+    }
+    d.glyphs.push_back(std::move(glyph));
+  }
   d.states.assign(grasps.size(), kGlyphPool);
-  d.rebuildGlyphs();
+  d.dimmed.assign(grasps.size(), 0);
+  d.grasp_layers.setGlyphs(d.glyphs);
 }
+
+void CloudScene::setPoolOpacity(double opacity) {
+  if (!(opacity >= 0.0 && opacity <= 1.0)) {
+    throw Error("pool opacity must be in [0, 1]");
+  }
+  impl_->grasp_layers.setPoolOpacity(opacity);
+}
+double CloudScene::poolOpacity() const { return impl_->grasp_layers.poolOpacity(); }
+const std::vector<char>& CloudScene::dimmedGlyphs() const { return impl_->dimmed; }
 
 void CloudScene::setGlyphStates(const std::vector<std::uint8_t>& states) {
   Impl& d = *impl_;
@@ -355,16 +615,14 @@ void CloudScene::setGlyphStates(const std::vector<std::uint8_t>& states) {
                 std::to_string(d.glyphs.size()) + " grasps; set the grasps first");
   }
   d.states = states;
-  d.rebuildGlyphs();
+  d.grasp_layers.setStates(states);
 }
 
 const std::vector<GlyphShape>& CloudScene::glyphShapes() const { return impl_->glyphs; }
 
 void CloudScene::setOverlayVisible(Overlay overlay, bool visible) {
   Impl& d = *impl_;
-  const bool was_algorithm = d.visible[static_cast<int>(Overlay::kAlgorithmPicks)];
   d.visible[static_cast<int>(overlay)] = visible;
-  if (overlay == Overlay::kAlgorithmPicks && was_algorithm != visible) d.rebuildGlyphs();
   d.updateVisibility();
 }
 
@@ -396,8 +654,14 @@ void CloudScene::setContent(const SceneContent& c) {
 
 void CloudScene::resetView() {
   Impl& d = *impl_;
-  d.renderer->ResetCamera();
-  d.renderer->ResetCameraClippingRange();
+  vtkCamera* cam = d.renderer->GetActiveCamera();
+  Eigen::Vector3d pos, focal, up;
+  cam->GetPosition(pos.data());
+  cam->GetFocalPoint(focal.data());
+  cam->GetViewUp(up.data());
+  Eigen::Vector3d back = pos - focal;
+  if (!(back.norm() > 0.0)) back = Eigen::Vector3d(-1, -1, 1);
+  d.frame(back, up);
 }
 
 void CloudScene::setStandardView(StandardView view) {
@@ -429,12 +693,7 @@ void CloudScene::setStandardView(StandardView view) {
       dir = Eigen::Vector3d(-1, -1, 1).normalized();
       break;
   }
-  vtkCamera* cam = d.renderer->GetActiveCamera();
-  const Eigen::Vector3d pos = d.centre + dir;
-  cam->SetFocalPoint(d.centre.data());
-  cam->SetPosition(pos.data());
-  cam->SetViewUp(up.data());
-  resetView();
+  d.frame(dir, up);
 }
 
 CameraPose CloudScene::cameraPose() const {
@@ -457,19 +716,23 @@ void CloudScene::setCameraPose(const CameraPose& p) {
   cam->SetViewAngle(p.view_angle_deg);
   cam->SetParallelProjection(p.parallel ? 1 : 0);
   cam->SetParallelScale(p.parallel_scale);
-  impl_->renderer->ResetCameraClippingRange();
+  impl_->resetClipping();
 }
 
 ViewProjection CloudScene::projection(int width, int height) const {
   Impl& d = *impl_;
-  d.renderer->ResetCameraClippingRange();
+  d.resetClipping();
   ViewProjection v;
   v.width = width;
   v.height = height;
   vtkMatrix4x4* m = d.renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
       static_cast<double>(width) / std::max(1, height), -1.0, 1.0);
+  vtkMatrix4x4* e = d.renderer->GetActiveCamera()->GetViewTransformMatrix();
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) v.world_to_ndc(r, c) = m->GetElement(r, c);
+    for (int c = 0; c < 4; ++c) {
+      v.world_to_ndc(r, c) = m->GetElement(r, c);
+      v.world_to_eye(r, c) = e->GetElement(r, c);
+    }
   }
   return v;
 }

@@ -1,5 +1,6 @@
 #include "palpate/widgets/cloud_view.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -14,6 +15,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkWindowToImageFilter.h>
 #include <QEvent>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QVBoxLayout>
@@ -57,10 +59,15 @@ CloudView::CloudView(GraspListModel* model, QWidget* parent) : QWidget(parent), 
     vtk_->window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
     vtk_->renderer = vtkSmartPointer<vtkRenderer>::New();
     vtk_->window->AddRenderer(vtk_->renderer);
+    // VTK draws the widget's frame into a framebuffer with 8x multisampling by default; a CPU
+    // rasterizer (Xvfb, remote desktops) then shades every fragment eight times. Off there: the
+    // points are several pixels wide and the grasp lines read without it (docs/subject_view.md).
+    if (gl.software) vtk_->window->SetMultiSamples(0);
     vtk_->widget = new QVTKOpenGLNativeWidget(this);
     vtk_->widget->setObjectName("vtkWidget");
     vtk_->widget->setRenderWindow(vtk_->window);
     vtk_->widget->setMouseTracking(true);
+    vtk_->widget->setFocusPolicy(Qt::StrongFocus);  // Tab / Space reach the view
     vtk_->style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
     vtk_->widget->interactor()->SetInteractorStyle(vtk_->style);
     vtk_->end_interaction = vtkSmartPointer<vtkCallbackCommand>::New();
@@ -71,7 +78,11 @@ CloudView::CloudView(GraspListModel* model, QWidget* parent) : QWidget(parent), 
     vtk_->style->AddObserver(vtkCommand::EndInteractionEvent, vtk_->end_interaction);
     vtk_->widget->installEventFilter(this);
     layout->addWidget(vtk_->widget);
+    // One layer here (CloudScene::Impl::overlayFor), so no eye-dome lighting: on one layer it
+    // shades the 1 px grasp lines dark.
     scene_ = std::make_unique<CloudScene>(vtk_->renderer);
+    scene_->setDepthShading(false);
+    scene_->setSurfaceShading(true);  // the depth cue of this view (docs/subject_view.md)
     last_camera_ = scene_->cameraPose();
   }
   if (model_) {
@@ -89,12 +100,15 @@ CloudView::~CloudView() {
 
 bool CloudView::glAvailable() const { return vtk_ != nullptr; }
 QString CloudView::unavailableReason() const { return unavailable_reason_; }
+int CloudView::frameSamples() const { return vtk_ ? vtk_->window->GetMultiSamples() : 0; }
 QWidget* CloudView::renderWidget() const { return vtk_ ? vtk_->widget : nullptr; }
 
 void CloudView::setCloud(CloudConstPtr cloud, const PointLayers& layers) {
   if (!scene_) return;
   cloud_ = cloud;
   scene_->setCloud(std::move(cloud), layers);
+  picker_.setGlyphs(scene_->glyphShapes());  // contacts snapped to the new cloud
+  syncStates();
   scene_->setStandardView(StandardView::kIsometric);
   last_camera_ = scene_->cameraPose();
   render();
@@ -141,6 +155,12 @@ void CloudView::setOverlayVisible(Overlay overlay, bool visible) {
   scene_->setOverlayVisible(overlay, visible);
   render();
 }
+void CloudView::setPoolOpacity(double opacity) {
+  if (!scene_) return;
+  scene_->setPoolOpacity(opacity);
+  render();
+}
+
 bool CloudView::overlayVisible(Overlay overlay) const {
   return scene_ && scene_->overlayVisible(overlay);
 }
@@ -174,12 +194,64 @@ ViewProjection CloudView::projection() const {
   return scene_->projection(std::max(1, w->width()), std::max(1, w->height()));
 }
 
-PickResult CloudView::pickAt(const QPointF& pos) const {
+const DepthOccluder* CloudView::occluder() const {
+  if (!scene_ || !cloud_) return nullptr;
+  const QWidget* w = vtk_->widget;
+  return &scene_->occluder(std::max(1, w->width()), std::max(1, w->height()));
+}
+
+std::vector<PickResult> CloudView::candidatesAt(const QPointF& pos) const {
   // Hidden glyphs cannot be clicked.
   if (!scene_ || scene_->glyphShapes().empty() || !scene_->overlayVisible(Overlay::kPool)) {
     return {};
   }
-  return picker_.pick(projection(), {pos.x(), pos.y()}, pick_params_);
+  const DepthOccluder* occ = occluder();
+  std::vector<PickResult> c =
+      picker_.candidates(projection(), {pos.x(), pos.y()}, pick_params_, occ);
+  if (occ) {
+    // Markers with a visible contact before those seen only by their stem (contacts behind the
+    // object): a marker behind the object never wins over one in front.
+    const auto& glyphs = picker_.glyphs();
+    std::stable_partition(c.begin(), c.end(), [&](const PickResult& r) {
+      const GlyphShape& g = glyphs[static_cast<std::size_t>(r.index)];
+      return occ->visible(g.contacts[0]) || occ->visible(g.contacts[1]);
+    });
+  }
+  return c;
+}
+
+std::vector<Eigen::Vector2d> CloudView::visibleAnchors() const {
+  if (!scene_) return {};
+  return picker_.visibleAnchors(projection(), occluder());
+}
+
+PickResult CloudView::pickAt(const QPointF& pos) const {
+  const std::vector<PickResult> c = candidatesAt(pos);
+  return c.empty() ? PickResult{} : c.front();
+}
+
+void CloudView::hoverAt(const QPointF& pos) {
+  cursor_ = pos;
+  cycle_ = candidatesAt(pos);
+  cycle_pos_ = 0;
+  cycled_ = false;
+  const int row = cycle_.empty() ? -1 : cycle_.front().index;
+  if (row != model_->hoveredRow()) {
+    model_->setHoveredRow(row);
+    emit hoveredChanged(row);
+  }
+}
+
+void CloudView::cycle(int step) {
+  if (cycle_.empty()) return;
+  const int n = static_cast<int>(cycle_.size());
+  cycle_pos_ = ((cycle_pos_ + step) % n + n) % n;
+  cycled_ = true;
+  const int row = cycle_[static_cast<std::size_t>(cycle_pos_)].index;
+  if (row != model_->hoveredRow()) {
+    model_->setHoveredRow(row);
+    emit hoveredChanged(row);
+  }
 }
 
 void CloudView::render() {
@@ -217,6 +289,7 @@ void CloudView::syncGlyphs() {
   if (!scene_ || !model_) return;
   scene_->setGrasps(model_->grasps(), outline_);
   picker_.setGlyphs(scene_->glyphShapes());
+  cycle_.clear();
   syncStates();
 }
 
@@ -224,7 +297,9 @@ void CloudView::syncStates() {
   if (!scene_ || !model_) return;
   const int n = model_->rowCount();
   std::vector<std::uint8_t> states(static_cast<std::size_t>(n), kGlyphPool);
+  std::vector<char> outlined(static_cast<std::size_t>(n), 0);
   for (int r = 0; r < n; ++r) {
+    outlined[static_cast<std::size_t>(r)] = model_->subjectPicked(r);
     std::uint8_t s = kGlyphPool;
     if (model_->subjectPicked(r)) s |= kGlyphSubject;
     if (model_->algorithmPicked(r)) s |= kGlyphAlgorithm;
@@ -232,6 +307,7 @@ void CloudView::syncStates() {
     states[static_cast<std::size_t>(r)] = s;
   }
   scene_->setGlyphStates(states);
+  picker_.setOutlined(std::move(outlined));  // a picked grasp's outline is drawn: clickable
   render();
 }
 
@@ -260,8 +336,16 @@ bool CloudView::eventFilter(QObject* watched, QEvent* event) {
         pressed_ = false;
         const QPointF d = e->localPos() - press_pos_;
         if (picking_enabled_ && model_ && std::abs(d.x()) + std::abs(d.y()) < kClickSlopPx) {
-          const PickResult hit = pickAt(e->localPos());
-          if (hit.index >= 0) emit glyphClicked(hit.index);
+          // After Tab at this spot the highlighted marker is the one meant; else the nearest.
+          const QPointF moved = e->localPos() - cursor_;
+          const bool same_spot = std::abs(moved.x()) + std::abs(moved.y()) < 1.0;
+          int row = -1;
+          if (cycled_ && same_spot && model_->hoveredRow() >= 0) {
+            row = model_->hoveredRow();
+          } else {
+            row = pickAt(e->localPos()).index;
+          }
+          if (row >= 0) emit glyphClicked(row);
         }
         if (std::abs(d.x()) + std::abs(d.y()) < kClickSlopPx) emit clicked(e->localPos());
       }
@@ -269,16 +353,29 @@ bool CloudView::eventFilter(QObject* watched, QEvent* event) {
     }
     case QEvent::MouseMove: {
       auto* e = static_cast<QMouseEvent*>(event);
-      if (e->buttons() == Qt::NoButton && picking_enabled_ && model_) {
-        const int row = pickAt(e->localPos()).index;
-        if (row != model_->hoveredRow()) {
-          model_->setHoveredRow(row);
-          emit hoveredChanged(row);
-        }
+      if (e->buttons() == Qt::NoButton && picking_enabled_ && model_) hoverAt(e->localPos());
+      break;
+    }
+    case QEvent::Enter:
+      if (picking_enabled_ && model_) vtk_->widget->setFocus(Qt::MouseFocusReason);
+      break;
+    case QEvent::KeyPress: {
+      auto* e = static_cast<QKeyEvent*>(event);
+      if (!picking_enabled_ || !model_) break;
+      if (e->key() == Qt::Key_Tab || e->key() == Qt::Key_Backtab) {
+        const bool back = e->key() == Qt::Key_Backtab || (e->modifiers() & Qt::ShiftModifier);
+        cycle(back ? -1 : 1);
+        return true;  // not a focus change
+      }
+      if (e->key() == Qt::Key_Space) {
+        if (model_->hoveredRow() >= 0) emit glyphClicked(model_->hoveredRow());
+        return true;
       }
       break;
     }
     case QEvent::Leave:
+      cycle_.clear();
+      cycled_ = false;
       if (model_ && model_->hoveredRow() >= 0) {
         model_->setHoveredRow(-1);
         emit hoveredChanged(-1);

@@ -143,7 +143,8 @@ void plotCosine(QCustomPlot* plot, const Fig7Data& d) {
   plot->xAxis->setRange(0.4, d.cosine.size() + 0.6);
   plot->yAxis->setRange(negative ? -1.0 : 0.0, 1.0);
   plot->yAxis->setLabel("Cosine similarity (mean ± S.E.)");
-  setTitle(plot, "Cosine similarity of tactile descriptors, human vs algorithm");
+  setTitle(plot, QString("Cosine similarity of tactile descriptors, %1 vs algorithm")
+                     .arg(QString::fromStdString(d.reference_label)));
   plot->legend->setVisible(false);
   plot->replot();
 }
@@ -172,7 +173,7 @@ void plotEntropy(QCustomPlot* plot, const Fig7Data& d, int trial) {
     top = std::max({top, hv.back() + he.back(), av.back() + ae.back()});
     ticker->addTick(k, QString::fromStdString(d.objects[o]));
   }
-  addBars(plot, hk, hv, he, kHumanColour, "Human", 0.34);
+  addBars(plot, hk, hv, he, kHumanColour, QString::fromStdString(d.reference_label), 0.34);
   addBars(plot, ak, av, ae, kAlgorithmColour, "Algorithm", 0.34);
   plot->xAxis->setTicker(ticker);
   plot->xAxis->setRange(0.4, d.objects.size() + 0.6);

@@ -22,35 +22,37 @@ RenderedImage renderOffscreen(const SceneContent& content, const RenderOptions& 
     throw Error("render: image size " + std::to_string(o.width) + " x " + std::to_string(o.height) +
                 " px; use 16-8192 px per side");
   }
-  if (!(o.point_size > 0.0)) throw Error("render: point size must be > 0 px");
+  if (!(o.point_size >= 0.0)) throw Error("render: point size must be >= 0 px (0 = automatic)");
+  if (!(o.pool_opacity >= 0.0 && o.pool_opacity <= 1.0)) {
+    throw Error("render: pool opacity must be in [0, 1]");
+  }
   std::string why;
-  // VTK's own XOpenDisplay has no retry; give it a connection that is known to work.
-  struct DisplayConnection {
-    void* display;
-    ~DisplayConnection() { detail::closeXDisplay(display); }
-  } connection{detail::openXDisplay(&why)};
-  if (!connection.display) {
+  // VTK's own XOpenDisplay has no retry; give it the process's connection, known to work.
+  void* display = detail::heldXDisplay(&why);
+  if (!display) {
     throw Error("render: no X display for OpenGL (" + why +
                 "); VTK here renders through GLX only: run under Xvfb, e.g. "
                 "`xvfb-run -a palpate render ...`");
   }
   vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(display);
+  window->SetOffScreenRendering(1);
+  window->SetSize(o.width, o.height);
+  window->AddRenderer(renderer);  // before framing: the camera is fitted to the window's aspect
+  window->SetMultiSamples(0);     // the read-back must be the frame itself
   CloudScene scene(renderer);
   scene.setContent(content);
   scene.setColorLayer(o.layer);
   scene.setPointSize(o.point_size);
+  scene.setDepthShading(o.depth_shading);
+  scene.setPoolOpacity(o.pool_opacity);
   scene.setOverlayVisible(Overlay::kColorBar, o.color_bar);
   scene.setOverlayVisible(Overlay::kTactilePoses, o.tactile_poses);
   scene.setOverlayVisible(Overlay::kPool, o.pool);
+  scene.setOverlayVisible(Overlay::kAlgorithmPicks, o.algorithm_picks);
   scene.setStandardView(o.view);
-
-  vtkNew<vtkRenderWindow> window;
-  window->SetDisplayId(connection.display);
-  window->SetOffScreenRendering(1);
-  window->SetSize(o.width, o.height);
-  window->AddRenderer(renderer);
-  window->SetMultiSamples(0);  // the read-back must be the frame itself
-  window->Render();            // explicit: the filter reads what was last rendered
+  window->Render();  // explicit: the filter reads what was last rendered
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
   grab->SetInputBufferTypeToRGB();

@@ -10,14 +10,13 @@
 #include <QVBoxLayout>
 
 #include "palpate/core/error.h"
+#include "palpate/study/operator_workflow.h"
 #include "palpate/widgets/pad_view.h"
+#include "palpate/widgets/probe_inspector.h"
 #include "palpate/widgets/study_controller.h"
 #include "palpate/widgets/study_navigator.h"
 
 namespace palpate::widgets {
-
-using study::TrialStatus;
-using study::TrialStep;
 
 OperatorPanel::OperatorPanel(StudyController* controller, QWidget* parent)
     : QWidget(parent), controller_(controller) {
@@ -65,15 +64,17 @@ OperatorPanel::OperatorPanel(StudyController* controller, QWidget* parent)
   grid->addWidget(status_, 4, 0, 1, 2);
   layout->addWidget(steps);
 
-  auto* pads_box = new QGroupBox("Tactile pads (last probe)", this);
+  auto* pads_box = new QGroupBox("Tactile pads: the trial's probes", this);
+  pads_box->setObjectName("padsBox");
   auto* pads_layout = new QVBoxLayout(pads_box);
-  pads_ = new PadView(pads_box);
-  pads_layout->addWidget(pads_);
-  layout->addWidget(pads_box);
+  probes_ = new ProbeInspector(pads_box);
+  pads_layout->addWidget(probes_);
+  layout->addWidget(pads_box, 2);
 
   connect(navigator_, &StudyNavigator::trialSelected, this, [this](qint64 id) {
     trial_ = id;
     updateButtons();
+    loadProbes();
     emit trialChosen(id);
   });
   connect(run_, &QPushButton::clicked, this, [this] {
@@ -89,7 +90,7 @@ OperatorPanel::OperatorPanel(StudyController* controller, QWidget* parent)
   connect(execute_, &QPushButton::clicked, this, [this] {
     try {
       progress_->setValue(0);
-      pads_->clear();
+      loadProbes();  // the sets and what a resumed execution has probed already
       controller_->execute(trial_);
       status_->setText("Executing the conditions…");
     } catch (const Error& e) {
@@ -111,16 +112,7 @@ OperatorPanel::OperatorPanel(StudyController* controller, QWidget* parent)
   });
   connect(controller_, &StudyController::probed, this,
           [this](const study::ProbeResult& r, int done, int total) {
-            QString caption = QString("Grasp %1 (%2 of %3)").arg(r.grasp_id).arg(done).arg(total);
-            if (!r.ok)
-              caption +=
-                  QString(": fault at %1, %2")
-                      .arg(QString::fromStdString(r.fault_step), QString::fromStdString(r.fault));
-            try {
-              pads_->setPressure(r.pads[0].pressure_kpa, r.pads[1].pressure_kpa, caption);
-            } catch (const Error& e) {
-              showError(e.what());
-            }
+            probes_->addLiveProbe(r, done, total);
           });
   connect(controller_, &StudyController::finished, this, [this](qint64, bool stopped) {
     if (stopped) status_->setText("Stopped; run again to continue where it stood");
@@ -140,16 +132,33 @@ void OperatorPanel::showError(const QString& text) {
 
 QString OperatorPanel::statusText() const { return status_->text(); }
 
+PadView* OperatorPanel::padView() const { return probes_->padView(); }
+
 void OperatorPanel::refresh() {
   navigator_->setTrials(controller_->trials());
   if (trial_) navigator_->selectTrial(trial_);
   updateButtons();
+  loadProbes();
 }
 
 void OperatorPanel::selectTrial(std::int64_t trial_id) {
   trial_ = trial_id;
   navigator_->selectTrial(trial_id);
   updateButtons();
+  loadProbes();
+}
+
+void OperatorPanel::loadProbes() {
+  if (controller_->busy()) return;
+  if (!trial_) {
+    probes_->clearTrial("No trial selected");
+    return;
+  }
+  try {
+    probes_->setTrialProbes(controller_->workflow().probes(trial_));
+  } catch (const Error& e) {
+    probes_->clearTrial(QString("The trial's probes cannot be read: %1").arg(e.what()));
+  }
 }
 
 void OperatorPanel::setSubjectActive(bool active) {
@@ -178,15 +187,15 @@ void OperatorPanel::updateButtons() {
                  .arg(t.trial_index + 1)
                  .arg(StudyNavigator::cellText(t))
            : QString("No trial selected: pick one in the table"));
-  const bool open = have && t.status != TrialStatus::kDone && t.status != TrialStatus::kSkipped;
-  const bool before_subject = open && t.step <= TrialStep::kSubject;
-  run_->setEnabled(!busy && before_subject);
-  run_->setText(have && t.step == TrialStep::kSubject ? "Reload trial" : "Run pipeline");
+  // What may be done next is the workflow's decision; the panel only maps it to buttons.
+  const auto next = have ? study::operatorStepOf(t) : study::OperatorStep::kResults;
+  const bool at_subject = have && next == study::OperatorStep::kSubject;
+  run_->setEnabled(!busy && have && (next == study::OperatorStep::kRunPipeline || at_subject));
+  run_->setText(at_subject ? "Reload trial" : "Run pipeline");
   cancel_->setEnabled(busy);
-  hand_->setEnabled(!busy && open && t.step == TrialStep::kSubject && !subject_active_);
-  execute_->setEnabled(!busy && open &&
-                       (t.step == TrialStep::kExecute || t.step == TrialStep::kMetrics));
-  abort_->setEnabled(busy && have && t.step >= TrialStep::kExecute);
+  hand_->setEnabled(!busy && at_subject && !subject_active_);
+  execute_->setEnabled(!busy && have && next == study::OperatorStep::kExecute);
+  abort_->setEnabled(busy && have && next == study::OperatorStep::kExecute);
   navigator_->setEnabled(!busy);
   practice_->setEnabled(!busy && !subject_active_);
 }

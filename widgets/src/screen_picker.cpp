@@ -17,6 +17,10 @@ GlyphShape gripperGlyph(const Grasp& grasp, const GripperOutline& o) {
   auto at = [&f](double x, double y) { return Eigen::Vector3d(f * Eigen::Vector3d(x, y, 0.0)); };
   GlyphShape g;
   g.handle = f.translation();
+  g.contacts[0] = at(0.0, -half);
+  g.contacts[1] = at(0.0, half);
+  g.approach = f.linear().col(0).normalized();
+  g.stem_end = at(-o.marker_stem, 0.0);
   const Eigen::Vector3d pts[][2] = {
       // Each finger as a thin rectangle: inner face (pad side) and outer face, joined at the tip.
       {at(tip, -half), at(palm, -half)},
@@ -36,6 +40,27 @@ GlyphShape gripperGlyph(const Grasp& grasp, const GripperOutline& o) {
   return g;
 }
 
+void snapContacts(GlyphShape& glyph, const Grasp& grasp, const Cloud& cloud,
+                  const std::vector<int>& near, const GripperOutline& o) {
+  const Eigen::Isometry3d inv = grasp.frame.inverse();
+  const double hx = 0.5 * o.pad_length, hz = 0.5 * o.pad_width, hy = 0.5 * grasp.width + 0.005;
+  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+  for (int i : near) {
+    const PointT& p = cloud[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d w(p.x, p.y, p.z);
+    const Eigen::Vector3d q = inv * w;
+    if (!(std::abs(q.x()) <= hx && std::abs(q.z()) <= hz && std::abs(q.y()) <= hy)) continue;
+    if (q.y() < ymin) {
+      ymin = q.y();
+      glyph.contacts[0] = w;
+    }
+    if (q.y() > ymax) {
+      ymax = q.y();
+      glyph.contacts[1] = w;
+    }
+  }
+}
+
 bool ViewProjection::project(const Eigen::Vector3d& world, Eigen::Vector2d& pixel,
                              double& depth) const {
   const Eigen::Vector4d h = world_to_ndc * world.homogeneous();
@@ -49,7 +74,76 @@ bool ViewProjection::project(const Eigen::Vector3d& world, Eigen::Vector2d& pixe
   return true;
 }
 
+double ViewProjection::eyeDepth(const Eigen::Vector3d& world) const {
+  return -(world_to_eye.row(2).dot(world.homogeneous()));
+}
+
+// --- DepthOccluder ----------------------------------------------------------------------------
+
+DepthOccluder::DepthOccluder(const Cloud& cloud, const ViewProjection& view, double splat_radius_px,
+                             double tolerance_m, int cell_px)
+    : view_(view), cell_(cell_px), tolerance_(tolerance_m) {
+  if (view.width <= 0 || view.height <= 0 || cell_px < 1 || !(splat_radius_px > 0.0) ||
+      !(tolerance_m >= 0.0)) {
+    throw Error("occluder: view " + std::to_string(view.width) + " x " +
+                std::to_string(view.height) + " px, cell " + std::to_string(cell_px) +
+                " px, splat radius and tolerance must be positive");
+  }
+  cols_ = (view.width + cell_ - 1) / cell_;
+  rows_ = (view.height + cell_ - 1) / cell_;
+  depth_.assign(static_cast<std::size_t>(cols_) * rows_, std::numeric_limits<float>::infinity());
+  const double r_cells = splat_radius_px / cell_;
+  const int reach = static_cast<int>(std::floor(r_cells));
+  const double r2 = (r_cells + 0.5) * (r_cells + 0.5);
+  for (const PointT& p : cloud) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Eigen::Vector3d w(p.x, p.y, p.z);
+    Eigen::Vector2d px;
+    double ndc = 0;
+    if (!view_.project(w, px, ndc)) continue;
+    const float d = static_cast<float>(view_.eyeDepth(w));
+    const int cx = static_cast<int>(std::floor(px.x() / cell_));
+    const int cy = static_cast<int>(std::floor(px.y() / cell_));
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const int y = cy + dy;
+      if (y < 0 || y >= rows_) continue;
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const int x = cx + dx;
+        if (x < 0 || x >= cols_ || dx * dx + dy * dy > r2) continue;
+        float& cell = depth_[static_cast<std::size_t>(y) * cols_ + x];
+        cell = std::min(cell, d);
+      }
+    }
+  }
+}
+
+bool DepthOccluder::visibleAt(const Eigen::Vector2d& px, double eye_depth) const {
+  if (depth_.empty()) return true;
+  const int x = static_cast<int>(std::floor(px.x() / cell_));
+  const int y = static_cast<int>(std::floor(px.y() / cell_));
+  if (x < 0 || y < 0 || x >= cols_ || y >= rows_) return true;  // off the buffer: nothing drawn
+  return eye_depth <= depth_[static_cast<std::size_t>(y) * cols_ + x] + tolerance_;
+}
+
+bool DepthOccluder::visible(const Eigen::Vector3d& world) const {
+  if (depth_.empty()) return true;
+  Eigen::Vector2d px;
+  double ndc = 0;
+  if (!view_.project(world, px, ndc)) return false;
+  return visibleAt(px, view_.eyeDepth(world));
+}
+
+double DepthOccluder::coverage() const {
+  if (depth_.empty()) return 0.0;
+  std::size_t n = 0;
+  for (float d : depth_) n += std::isfinite(d);
+  return static_cast<double>(n) / static_cast<double>(depth_.size());
+}
+
+// --- ScreenPicker -----------------------------------------------------------------------------
+
 namespace {
+
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                        const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
@@ -57,60 +151,107 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
+
+// Samples per marker piece: the contact line is the longest (up to the 50 mm opening), the stem
+// 15 mm; at the subject view's scale (~3-5 px per mm) a sample every few px.
+constexpr int kContactSamples = 12;
+constexpr int kStemSamples = 6;
+constexpr int kOutlineSamples = 6;
+
 }  // namespace
 
-PickResult ScreenPicker::pick(const ViewProjection& view, const Eigen::Vector2d& click,
-                              const PickParams& params) const {
+void ScreenPicker::setGlyphs(std::vector<GlyphShape> glyphs) {
+  glyphs_ = std::move(glyphs);
+  outlined_.clear();
+}
+
+void ScreenPicker::sampleGlyph(std::size_t i, const ViewProjection& view,
+                               const DepthOccluder* occluder,
+                               std::vector<std::vector<Sample>>& runs) const {
+  runs.clear();
+  const GlyphShape& g = glyphs_[i];
+  auto piece = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, int n) {
+    std::vector<Sample> run;
+    run.reserve(static_cast<std::size_t>(n) + 1);
+    for (int k = 0; k <= n; ++k) {
+      const Eigen::Vector3d w = a + (b - a) * (static_cast<double>(k) / n);
+      Sample s;
+      if (view.project(w, s.px, s.depth)) {
+        s.visible = !occluder || occluder->visibleAt(s.px, view.eyeDepth(w));
+      }
+      run.push_back(s);
+    }
+    runs.push_back(std::move(run));
+  };
+  // The stem first, from its outer end: visibleAnchors takes the first visible sample.
+  piece(g.stem_end, g.handle, kStemSamples);
+  piece(g.contacts[0], g.contacts[1], kContactSamples);
+  if (i < outlined_.size() && outlined_[i] && outlined_.size() == glyphs_.size()) {
+    for (std::size_t s = 0; s + 1 < g.segments.size(); s += 2) {
+      piece(g.segments[s], g.segments[s + 1], kOutlineSamples);
+    }
+  }
+}
+
+std::vector<PickResult> ScreenPicker::candidates(const ViewProjection& view,
+                                                 const Eigen::Vector2d& click,
+                                                 const PickParams& params,
+                                                 const DepthOccluder* occluder) const {
   if (view.width <= 0 || view.height <= 0) {
     throw Error("pick: the view is " + std::to_string(view.width) + " x " +
                 std::to_string(view.height) + " px; pick only in a shown, non-empty view");
   }
-  PickResult best;
-  double best_depth = std::numeric_limits<double>::infinity();
-  best.distance_px = std::numeric_limits<double>::infinity();
+  std::vector<PickResult> out;
+  std::vector<std::vector<Sample>> runs;
   for (std::size_t i = 0; i < glyphs_.size(); ++i) {
-    const GlyphShape& g = glyphs_[i];
-    Eigen::Vector2d px;
-    double depth = 0.0;
-    double d = std::numeric_limits<double>::infinity();
-    bool handle = false;
-    if (view.project(g.handle, px, depth)) {
-      d = (px - click).norm();
-      handle = true;
-    } else {
-      continue;  // a glyph whose grasp point is behind the camera is not pickable
-    }
-    // Outline segments only matter when they could beat the handle.
-    for (std::size_t s = 0; s + 1 < g.segments.size() && d > params.outline_penalty_px; s += 2) {
-      Eigen::Vector2d a, b;
-      double da = 0, db = 0;
-      if (!view.project(g.segments[s], a, da) || !view.project(g.segments[s + 1], b, db)) continue;
-      const double ds = segmentDistance(click, a, b) + params.outline_penalty_px;
-      if (ds < d) {
-        d = ds;
-        handle = false;
+    sampleGlyph(i, view, occluder, runs);
+    double best = std::numeric_limits<double>::infinity(), best_depth = 0.0;
+    for (const auto& run : runs) {
+      for (std::size_t k = 0; k < run.size(); ++k) {
+        if (!run[k].visible) continue;
+        // A visible sample alone, or the visible piece to the next visible sample.
+        double d = (run[k].px - click).norm();
+        if (k + 1 < run.size() && run[k + 1].visible) {
+          d = std::min(d, segmentDistance(click, run[k].px, run[k + 1].px));
+        }
+        if (d < best || (d == best && run[k].depth < best_depth)) {
+          best = d;
+          best_depth = run[k].depth;
+        }
       }
     }
-    if (d > params.radius_px) continue;
-    if (d < best.distance_px || (d == best.distance_px && depth < best_depth)) {
-      best.index = static_cast<int>(i);
-      best.distance_px = d;
-      best.on_handle = handle;
-      best_depth = depth;
+    if (best <= params.radius_px) {
+      out.push_back(PickResult{static_cast<int>(i), best, best_depth});
     }
   }
-  if (best.index < 0) best.distance_px = 0.0;
-  return best;
+  std::sort(out.begin(), out.end(), [](const PickResult& a, const PickResult& b) {
+    if (a.distance_px != b.distance_px) return a.distance_px < b.distance_px;
+    if (a.depth != b.depth) return a.depth < b.depth;
+    return a.index < b.index;
+  });
+  return out;
 }
 
-std::vector<Eigen::Vector2d> ScreenPicker::projectedHandles(const ViewProjection& view) const {
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(glyphs_.size());
-  for (const GlyphShape& g : glyphs_) {
-    Eigen::Vector2d px;
-    double depth = 0;
-    if (!view.project(g.handle, px, depth)) px.setConstant(std::nan(""));
-    out.push_back(px);
+PickResult ScreenPicker::pick(const ViewProjection& view, const Eigen::Vector2d& click,
+                              const PickParams& params, const DepthOccluder* occluder) const {
+  const std::vector<PickResult> c = candidates(view, click, params, occluder);
+  return c.empty() ? PickResult{} : c.front();
+}
+
+std::vector<Eigen::Vector2d> ScreenPicker::visibleAnchors(const ViewProjection& view,
+                                                          const DepthOccluder* occluder) const {
+  std::vector<Eigen::Vector2d> out(glyphs_.size(), Eigen::Vector2d::Constant(std::nan("")));
+  std::vector<std::vector<Sample>> runs;
+  for (std::size_t i = 0; i < glyphs_.size(); ++i) {
+    sampleGlyph(i, view, occluder, runs);
+    for (const auto& run : runs) {
+      const auto it =
+          std::find_if(run.begin(), run.end(), [](const Sample& s) { return s.visible; });
+      if (it != run.end()) {
+        out[i] = it->px;
+        break;
+      }
+    }
   }
   return out;
 }

@@ -1,20 +1,12 @@
 #include "palpate/widgets/study_controller.h"
 
-#include <set>
-
 #include <QThread>
 
-#include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
-#include "palpate/core/saliency.h"
-#include "palpate/core/tactile_poses.h"
 #include "palpate/study/backend_registry.h"
-#include "palpate/study/method_params.h"
 #include "palpate/widgets/subject_selection.h"
 
 namespace palpate::widgets {
-
-using study::TrialStep;
 
 OpenedBackend openStudyBackend(const study::StudyDefinition& def, const std::string& name) {
   OpenedBackend out;
@@ -110,8 +102,8 @@ StudyController::StudyController(std::unique_ptr<study::SessionStore> store,
   qRegisterMetaType<study::ProbeResult>();
   PALPATE_CHECK(store_ && backend_, "StudyController needs a store and a backend");
   observer_ = std::make_unique<Observer>(*backend_, *this);
-  engine_ = std::make_unique<study::ProtocolEngine>(*store_, *observer_,
-                                                    study::EngineOptions{"palpate gui"});
+  workflow_ = std::make_unique<study::OperatorWorkflow>(*store_, *observer_,
+                                                        study::EngineOptions{"palpate gui"});
 }
 
 StudyController::~StudyController() {
@@ -165,15 +157,9 @@ void StudyController::startJob(std::int64_t trial_id, std::function<bool()> job)
 
 void StudyController::runPipeline(std::int64_t trial_id) {
   startJob(trial_id, [this, trial_id] {
-    engine_->begin(trial_id, "human", "gui");
-    const TrialStep step = engine_->advance(trial_id, &stop_);
-    if (step != TrialStep::kSubject) {
-      if (stop_) return false;
-      throw Error("trial " + std::to_string(trial_id) + " is past the subject step (" +
-                  study::toString(step) + "); execute it or look at its results");
-    }
+    if (!workflow_->runToSubject(trial_id, &stop_)) return false;
     post([this] { emit progress(0.8, "Saliency layers of the capture for the operator…"); });
-    TrialScene scene = sceneOf(trial_id, true);
+    TrialScene scene = sceneOf(trial_id);
     post([this, scene] {
       emit progress(1.0, QString("Ready for the subject: pick %1").arg(scene.n_a));
       emit sceneReady(scene);
@@ -183,60 +169,29 @@ void StudyController::runPipeline(std::int64_t trial_id) {
 }
 
 void StudyController::execute(std::int64_t trial_id) {
-  const study::TrialRow t = store_->trial(trial_id);
-  if (t.step != TrialStep::kExecute && t.step != TrialStep::kMetrics) {
-    throw Error("trial " + std::to_string(trial_id) + " is at step " + study::toString(t.step) +
-                "; the subject must confirm their picks before the conditions are executed");
-  }
-  // Grasps to probe: the human's and every condition's, each once (as the engine does).
-  std::set<int> ids, done;
-  for (const auto& s : store_->selections(trial_id))
-    ids.insert(s.grasp_ids.begin(), s.grasp_ids.end());
-  for (const auto& p : store_->probes(trial_id)) done.insert(p.grasp_id);
-  int remaining = 0;
-  for (int id : ids) remaining += done.count(id) ? 0 : 1;
+  const std::vector<int> remaining = workflow_->checkExecutable(trial_id);
   observer_->probes_done = 0;
-  observer_->probes_total = remaining;
-  startJob(trial_id, [this, trial_id] {
-    engine_->begin(trial_id, "human", "gui");  // resumes a paused (aborted) trial
-    const TrialStep step = engine_->advance(trial_id, &stop_);
-    if (step == TrialStep::kDone) return true;
-    engine_->pause(trial_id, "aborted by the operator");
-    return false;
-  });
+  observer_->probes_total = static_cast<int>(remaining.size());
+  startJob(trial_id, [this, trial_id] { return workflow_->execute(trial_id, &stop_); });
 }
 
-TrialScene StudyController::sceneOf(std::int64_t trial_id, bool with_layers) {
+TrialScene StudyController::sceneOf(std::int64_t trial_id) {
+  study::OperatorScene o = workflow_->scene(trial_id, /*with_layers=*/true);
   TrialScene s;
-  s.trial_id = trial_id;
-  const study::TrialRow t = store_->trial(trial_id);
-  const auto capture = store_->currentCapture(trial_id);
-  const auto pool_id = store_->currentPoolId(trial_id);
-  if (!capture || !pool_id) {
-    throw Error("trial " + std::to_string(trial_id) +
-                " has no capture or pool yet; run its "
-                "pipeline first");
-  }
-  s.cloud = loadCloud(capture->file).cloud;
-  s.pool = store_->pool(*pool_id);
-  s.n_a = t.n_a;
-  for (const auto& sel : store_->selections(trial_id)) {
-    if (sel.condition == "algorithm") s.algorithm_ids = sel.grasp_ids;
-    if (sel.condition == "human") s.picks = sel.grasp_ids;
-  }
-  if (t.step == TrialStep::kSubject) s.picks = study::replayPicks(store_->subjectEvents(trial_id));
-  if (with_layers) {
-    try {
-      s.params = study::methodParamsFromJson(engine_->definition().method).saliency;
-      auto map = std::make_shared<const SaliencyMap>(computeSaliency(*s.cloud, s.params));
-      s.layers.regions = map->regions.labels;
-      s.layers.supervoxels = map->supervoxels.point_supervoxel;
-      s.layers.saliency = map->saliency;
-      s.tactile_poses = tactilePoses(*s.cloud, *map);
-      s.map = std::move(map);
-    } catch (const Error& e) {
-      s.layers_note = QString("No saliency layers for this capture: %1").arg(e.what());
-    }
+  s.trial_id = o.trial_id;
+  s.cloud = std::move(o.cloud);
+  s.pool = std::move(o.pool);
+  s.algorithm_ids = std::move(o.algorithm_ids);
+  s.n_a = o.n_a;
+  s.picks = std::move(o.picks);
+  s.params = o.params;
+  s.tactile_poses = std::move(o.tactile_poses);
+  s.layers_note = QString::fromStdString(o.layers_note);
+  if (o.map) {
+    s.layers.regions = o.map->regions.labels;
+    s.layers.supervoxels = o.map->supervoxels.point_supervoxel;
+    s.layers.saliency = o.map->saliency;
+    s.map = std::move(o.map);
   }
   return s;
 }
@@ -244,7 +199,7 @@ TrialScene StudyController::sceneOf(std::int64_t trial_id, bool with_layers) {
 void StudyController::showTrial(std::int64_t trial_id) {
   startJob(trial_id, [this, trial_id] {
     post([this] { emit progress(0.1, "Loading the trial…"); });
-    TrialScene scene = sceneOf(trial_id, true);
+    TrialScene scene = sceneOf(trial_id);
     post([this, scene] {
       emit progress(1.0, "Trial loaded");
       emit sceneReady(scene);
@@ -255,7 +210,7 @@ void StudyController::showTrial(std::int64_t trial_id) {
 
 TrialScene StudyController::loadScene(std::int64_t trial_id) {
   if (busy_) throw Error("the study is busy; wait for the running job or cancel it");
-  return sceneOf(trial_id, true);
+  return sceneOf(trial_id);
 }
 
 void StudyController::commitSubjectEvent(std::int64_t trial_id, const SubjectEvent& e) {
@@ -264,28 +219,12 @@ void StudyController::commitSubjectEvent(std::int64_t trial_id, const SubjectEve
     return;
   }
   try {
-    switch (e.kind) {
-      case SubjectEventKind::kSelect:
-        engine_->select(trial_id, e.grasp_id);
-        break;
-      case SubjectEventKind::kDeselect:
-        engine_->deselect(trial_id, e.grasp_id);
-        break;
-      case SubjectEventKind::kUndo:
-        engine_->undo(trial_id);
-        break;
-      case SubjectEventKind::kRedo:
-        // The store knows no redo: re-applying the action is what replayPicks expects (a later
-        // undo then reverts this one, as QUndoStack does).
-        e.picked ? engine_->select(trial_id, e.grasp_id) : engine_->deselect(trial_id, e.grasp_id);
-        break;
-      case SubjectEventKind::kViewChange:
-        engine_->viewChange(trial_id, cameraToPose(e.camera));
-        break;
-      case SubjectEventKind::kConfirm:
-        engine_->confirm(trial_id);
-        break;
-    }
+    study::SubjectAction a;
+    a.kind = e.kind;
+    a.grasp_id = e.grasp_id;
+    a.picked = e.picked;
+    if (e.kind == SubjectEventKind::kViewChange) a.camera = cameraToPose(e.camera);
+    workflow_->apply(trial_id, a);
   } catch (const Error& err) {
     emit failed(trial_id, QString::fromUtf8(err.what()));
   }

@@ -16,12 +16,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-int studyTrials(const study::SessionStore& store) {
-  const auto rows = store.query("SELECT trials_per_object FROM studies").rows;
-  if (rows.empty()) throw Error("study store '" + store.dir() + "' has no study row");
-  return static_cast<int>(std::get<std::int64_t>(rows.at(0).at(0)));
-}
-
 }  // namespace
 
 Table1Data table1FromStudy(const study::TableOne& table, const std::string& condition) {
@@ -70,18 +64,11 @@ Fig7Data fig7FromStudy(const std::vector<study::Fig7Row>& rows,
 
 StudyResults loadStudyResults(const study::SessionStore& store, const std::string& condition,
                               const study::AnalysisOptions& options) {
-  const auto objects = study::loadObjectColumns(store);
-  const int trials = studyTrials(store);
-  const auto records = study::loadMetricRecords(store);
+  const study::ConditionResults c = study::loadConditionResults(store, condition, options);
   StudyResults r;
-  r.table1 = table1FromStudy(study::computeTableOne(records, objects, trials, options), condition);
-  r.fig7 = fig7FromStudy(study::computeFig7(records, objects, trials, options), objects, trials,
-                         condition);
-  for (const auto& m : records) {
-    const bool in = (m.subject_kind == "human" || options.include_scripted) &&
-                    (!m.pilot || options.include_pilot) && m.condition == condition;
-    if (in) ++r.records;
-  }
+  r.table1 = table1FromStudy(c.table, condition);
+  r.fig7 = fig7FromStudy(c.fig7, c.objects, c.trials, condition);
+  r.records = c.records;
   return r;
 }
 
@@ -90,7 +77,7 @@ std::vector<std::string> writeStudyPlots(const study::SessionStore& store, const
                                          const std::string& condition) {
   const StudyResults results = loadStudyResults(store, condition, options);
   // QCustomPlot is a QWidget: it needs a QApplication, and the offscreen platform needs no
-  // display (DESIGN.md "Verified on this kind of machine").
+  // display (docs/method.md "Verified on this kind of machine").
   std::unique_ptr<QApplication> own;
   if (!QApplication::instance()) {
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
@@ -99,7 +86,9 @@ std::vector<std::string> writeStudyPlots(const study::SessionStore& store, const
     static char* argv[] = {arg0, nullptr};
     own = std::make_unique<QApplication>(argc, argv);
   }
-  std::vector<std::string> files = writeFig7Plots(results.fig7, dir);
+  Fig7Data fig7 = results.fig7;
+  fig7.reference_label = study::participantLabel(store, options);
+  std::vector<std::string> files = writeFig7Plots(fig7, dir);
   const std::filesystem::path md = std::filesystem::path(dir) / "report.md";
   if (std::filesystem::is_regular_file(md)) {
     std::ofstream out(md, std::ios::app);

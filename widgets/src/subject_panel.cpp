@@ -3,6 +3,8 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QShortcut>
+#include <QSlider>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
@@ -16,10 +18,12 @@ SubjectPanel::SubjectPanel(SubjectSelection* selection, QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   instructions_ = new QLabel(
       "<b>Choose the grasps you think will feel the most about this object.</b><br>"
-      "Each outline is a gripper pose the robot can execute; the robot will squeeze the object "
-      "with its tactile fingers there.<br><br>"
-      "Click an outline to pick it, click it again to unpick it. Drag to rotate, right-drag or "
-      "wheel to zoom, middle-drag to pan.",
+      "Each grey mark is a grasp the robot can execute: its two dots are where the tactile "
+      "fingers squeeze the object, the short stem shows where the hand comes from. Faded marks "
+      "are on the far side.<br><br>"
+      "Point at a mark to see the whole gripper, click to pick it (green), click again to unpick. "
+      "Where marks crowd, Tab / Shift+Tab steps through those under the cursor and Space picks. "
+      "Z or Ctrl+Z undoes. Drag to rotate, right-drag or wheel to zoom, middle-drag to pan.",
       this);
   instructions_->setWordWrap(true);
   count_ = new QLabel(this);
@@ -37,6 +41,15 @@ SubjectPanel::SubjectPanel(SubjectSelection* selection, QWidget* parent)
   undo_->setShortcut(QKeySequence::Undo);
   redo_->setShortcut(QKeySequence::Redo);
   confirm_->setDefault(true);
+  auto* z = new QShortcut(QKeySequence(Qt::Key_Z), this);
+  connect(z, &QShortcut::activated, selection_, [this] { selection_->undo(); });
+  opacity_ = new QSlider(Qt::Horizontal, this);
+  opacity_->setObjectName("poolOpacity");
+  opacity_->setRange(10, 100);
+  opacity_->setValue(100);
+  opacity_->setToolTip("How strongly the grasp marks are drawn");
+  connect(opacity_, &QSlider::valueChanged, this,
+          [this](int v) { emit poolOpacityChanged(v / 100.0); });
   auto* row = new QHBoxLayout;
   row->addWidget(undo_);
   row->addWidget(redo_);
@@ -46,6 +59,9 @@ SubjectPanel::SubjectPanel(SubjectSelection* selection, QWidget* parent)
   layout->addLayout(row);
   layout->addWidget(confirm_);
   layout->addWidget(message_);
+  layout->addSpacing(12);
+  layout->addWidget(new QLabel("Grasp marks", this));
+  layout->addWidget(opacity_);
   layout->addStretch(1);
 
   connect(undo_, &QPushButton::clicked, selection_, [this] { selection_->undo(); });

@@ -8,24 +8,6 @@
 
 namespace palpate::widgets {
 
-const char* toString(SubjectEventKind kind) {
-  switch (kind) {
-    case SubjectEventKind::kSelect:
-      return "select";
-    case SubjectEventKind::kDeselect:
-      return "deselect";
-    case SubjectEventKind::kUndo:
-      return "undo";
-    case SubjectEventKind::kRedo:
-      return "redo";
-    case SubjectEventKind::kViewChange:
-      return "view_change";
-    case SubjectEventKind::kConfirm:
-      return "confirm";
-  }
-  return "?";
-}
-
 namespace {
 
 // Pick or unpick one row. The first redo() is the action itself (select / deselect); later

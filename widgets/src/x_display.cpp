@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <mutex>
 #include <thread>
 
 #include "palpate/widgets/offscreen_render.h"
@@ -12,30 +13,27 @@
 namespace palpate::widgets {
 namespace detail {
 
-void* openXDisplay(std::string* reason) {
+void* heldXDisplay(std::string* reason) {
+  static std::mutex mutex;
+  static Display* held = nullptr;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (held) return held;
   const char* name = std::getenv("DISPLAY");
   if (!name || !*name) {
     if (reason) *reason = "DISPLAY is not set";
     return nullptr;
   }
-  for (int attempt = 0; attempt < 20; ++attempt) {
-    if (Display* d = XOpenDisplay(name)) return d;
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  // 2 s in all: a server reset (or a server still starting) takes well under that.
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    if ((held = XOpenDisplay(name))) return held;  // never closed: see the header
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (reason) *reason = std::string("the X display '") + name + "' does not answer";
   return nullptr;
 }
 
-void closeXDisplay(void* display) {
-  if (display) XCloseDisplay(static_cast<Display*>(display));
-}
-
 }  // namespace detail
 
-bool xDisplayAvailable(std::string* reason) {
-  void* d = detail::openXDisplay(reason);
-  detail::closeXDisplay(d);
-  return d != nullptr;
-}
+bool xDisplayAvailable(std::string* reason) { return detail::heldXDisplay(reason) != nullptr; }
 
 }  // namespace palpate::widgets

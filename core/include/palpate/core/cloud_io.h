@@ -18,6 +18,9 @@ struct LoadOptions {
   // Meshes (PLY with faces, OBJ) are sampled into this many points, by area, with this seed.
   std::size_t mesh_samples = 20000;
   std::uint64_t seed = 1;
+  // Memory the load may take (bytes); 0 = half of what the machine has available now. A file that
+  // declares more points than fit is refused before it is read.
+  std::uint64_t memory_budget_bytes = 0;
 };
 
 struct LoadedCloud {

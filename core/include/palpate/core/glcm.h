@@ -1,6 +1,6 @@
 #pragma once
 
-// Tactile image entropy (paper IV, eq. 5-6; DESIGN.md "Metrics"): the pressure image of a pad is
+// Tactile image entropy (paper IV, eq. 5-6; docs/method.md "Metrics"): the pressure image of a pad is
 // quantized with the sensor's fixed limits into L grey levels, the grey-level co-occurrence matrix
 // (GLCM) at offset d = 1, theta = 0 (the right neighbour, along the pad's 55 mm side) is counted,
 // not symmetrized, normalized to probabilities, and E = -sum p log2 p (bits).

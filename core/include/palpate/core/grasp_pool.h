@@ -22,14 +22,19 @@ using ReachabilityFn = std::function<Reachability(const Pose& base_from_grasp)>;
 // Wraps a plain predicate (no configuration distance).
 ReachabilityFn reachabilityFromPredicate(std::function<bool(const Pose&)> predicate);
 
-// Parameters of the grasp pool (DESIGN.md "Grasp pool"; GPD [10] defaults where GPD has one).
+// Most OpenMP threads a pool may ask for. More threads than the machine's hardware threads only
+// oversubscribe its cores (OpenMP runtimes crash at some tens of thousands); 1024 is above the
+// hardware threads of any dual-socket server of today (2 x 192 cores x 2 = 768).
+constexpr int kMaxPoolThreads = 1024;
+
+// Parameters of the grasp pool (docs/method.md "Grasp pool"; GPD [10] defaults where GPD has one).
 struct PoolParams {
   // Sampling.
   std::size_t samples = 500;       // surface samples per batch, > 0 (GPD num_samples)
   std::size_t min_grasps = 200;    // keep drawing batches until this many are kept, 0 = one batch
   std::size_t max_samples = 5000;  // cap on all batches together; 0 = every cloud point once
   std::uint64_t seed = 1;          // std::mt19937_64 seed; same seed -> same pool
-  int threads = 0;                 // OpenMP threads, 0 = OpenMP's default; result is the same
+  int threads = 0;  // OpenMP threads, [0, kMaxPoolThreads], 0 = OpenMP's default; result is the same
 
   // Cloud preparation.
   double voxel = 0.002;        // voxel grid leaf (m), 0 = off; each voxel keeps the bounding
@@ -51,6 +56,10 @@ struct PoolParams {
   double approach_distance =
       0.05;                    // pre-grasp retreat along -approach that must clear the table (m)
   int min_closing_points = 3;  // points between the pads, >= 1
+  // true: insert as deep as the collision checks allow (down to the palm face) and centre the
+  // material between the jaws on the pads (docs/tactile_model.md "Grasp depth"); false: the
+  // sample stays on the pad and no centring (the placement before pad centring).
+  bool centre_on_pads = true;
 
   // Antipodal quality (GPD's friction-cone test): contact points within contact_distance of a
   // pad, their normal within friction_cone of the closing axis. Both pads must touch the object;

@@ -6,7 +6,7 @@
 
 namespace palpate {
 
-// Grasp pool files (DESIGN.md "Command-line outputs"). Coordinates in the base frame, metres.
+// Grasp pool files (docs/method.md "Command-line outputs"). Coordinates in the base frame, metres.
 //
 // JSON: {"grasps": [{"id", "position" [x,y,z], "quaternion_wxyz" [w,x,y,z], "approach" [3],
 //   "closing" [3], "axis" [3], "width", "score", "antipodal", "reachable", plus

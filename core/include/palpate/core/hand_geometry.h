@@ -17,16 +17,16 @@ struct HandBox {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // relative to the palm-face centre (m)
 };
 
-// A box of the gripper in the grasp frame (DESIGN.md "Grasp frame").
+// A box of the gripper in the grasp frame (docs/method.md "Grasp frame").
 struct HandPart {
   std::string name;
   Eigen::AlignedBox3d box;
 };
 
-// Geometry of a parallel-jaw gripper for the grasp pool (DESIGN.md "Grasp pool", "Hardware
+// Geometry of a parallel-jaw gripper for the grasp pool (docs/method.md "Grasp pool", "Hardware
 // facts"). Defaults: Robotiq Hand-E with the tactile pads of the paper (Sec. IV, Fig. 4).
 // Sources of the defaults (resources/hands/robotiq_hand_e.json repeats them):
-// - stroke 0-50 mm: Robotiq Hand-E manual (25 mm per finger), DESIGN.md "Hardware facts";
+// - stroke 0-50 mm: Robotiq Hand-E manual (25 mm per finger), docs/method.md "Hardware facts";
 // - body: 99 mm from the coupler face to the finger base plus an 11 mm coupler, inside a
 //   37.5 mm-radius envelope (the collision cylinder of the AGH-CEAI robotiq_hande_description
 //   URDF); modelled as a 75 x 75 mm box, which contains that cylinder;

@@ -31,7 +31,7 @@ struct NeighbourTable {
 // anyone's neighbour. Throws palpate::Error when k < 1 or the cloud has no finite point.
 NeighbourTable nearestNeighbours(const Cloud& cloud, int k, int inner = 0);
 
-// Normal and curvature estimation (paper III-B; DESIGN.md "Smooth regions").
+// Normal and curvature estimation (paper III-B; docs/method.md "Smooth regions").
 struct NormalParams {
   // Neighbours for the PCA normal, [3, 200]. k = 50 keeps Kinect-noise from shattering faces into
   // fragments (on milk_color.pcd k = 30 gives 1,790 regions, k = 50 gives 7).

@@ -1,6 +1,6 @@
 #pragma once
 
-// Orientation distances between grasp frames (paper III-C, eq. 3; DESIGN.md "Selection").
+// Orientation distances between grasp frames (paper III-C, eq. 3; docs/method.md "Selection").
 // phi, the paper's Euler distance, depends on the Euler convention, so the convention-free geodesic
 // angle and its jaw-symmetric form (a parallel-jaw grasp and the same grasp turned half a turn
 // about its approach axis touch the same two spots) are reported next to it.

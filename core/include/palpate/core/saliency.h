@@ -11,7 +11,7 @@
 
 namespace palpate {
 
-// The tactile saliency map (paper III-B; DESIGN.md "Saliency map"). Defaults are the paper's.
+// The tactile saliency map (paper III-B; docs/method.md "Saliency map"). Defaults are the paper's.
 struct SaliencyParams {
   NormalParams normals;          // k = 50 (or the normal scale `radius`)
   RegionParams regions;          // 0.06 rad, curvature 1.0 (off), k = 30, >= 50 points, 55x30 mm
@@ -52,7 +52,7 @@ struct SaliencyMap {
   SmoothRegions regions;          // per-point region label, regions with area and large flag
   Supervoxels supervoxels;        // in the large regions; Voxel/Supervoxel::region is the
                                   // smooth-region index
-  // Per point: the combined label (DESIGN.md): a small region r -> r; a supervoxel s ->
+  // Per point: the combined label (docs/method.md): a small region r -> r; a supervoxel s ->
   // regions.regions.size() + s; an edge point or non-finite point -> -1.
   std::vector<int> labels;
   std::vector<float> saliency;        // per point, in [0, 1]

@@ -10,7 +10,7 @@
 
 namespace palpate {
 
-// Parameters of scene preparation (paper III-A, DESIGN.md "Preprocessing").
+// Parameters of scene preparation (paper III-A, docs/method.md "Preprocessing").
 struct ScenePrep {
   // Known pose of the camera in the robot base frame. Without one, the scene is levelled by the
   // table plane: Z = plane normal towards the camera, origin on the plane below the scene centroid,

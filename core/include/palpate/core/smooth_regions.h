@@ -11,7 +11,7 @@
 namespace palpate {
 
 // Smooth regions by region growing (paper III-B, [19] Rabbani 2006 as PCL's RegionGrowing; its
-// thresholds are the PCL tutorial's, see DESIGN.md "Smooth regions").
+// thresholds are the PCL tutorial's, see docs/method.md "Smooth regions").
 struct RegionParams {
   int k = 30;                      // neighbours a region grows through, [3, table k]
   double smoothness_angle = 0.06;  // max angle between neighbouring normals (rad), (0, pi/2]
@@ -19,7 +19,7 @@ struct RegionParams {
   // Surface variation is at most 1/3, so the paper's 1.0 disables the test: only the angle counts.
   double curvature_threshold = 1.0;
   int min_points = 50;  // smaller fragments are edge points (no region, salient), >= 1
-  // Area estimator (DESIGN.md "Region area vs tactile patch").
+  // Area estimator (docs/method.md "Region area vs tactile patch").
   double area_voxel = 0.002;          // voxel edge r (m), > 0
   double patch_area = 0.055 * 0.030;  // theta_surf (m^2): the tactile pad's active area
 };
@@ -53,7 +53,7 @@ SmoothRegions computeSmoothRegions(const Cloud& cloud, const RegionParams& param
 // Voxel-column area estimator (m^2): each point falls in the voxel-grid column (edge `voxel`)
 // along the dominant axis a of its normal, split by the sign of n_a; each occupied column with
 // unit mean normal n adds voxel^2 / |n_a|. Within 10% on planes and cylinders in any pose
-// (DESIGN.md's count of occupied 3D voxels at voxel^2 / (|nx| + |ny| + |nz|) reads 13-16% low
+// (docs/method.md count of occupied 3D voxels at voxel^2 / (|nx| + |ny| + |nz|) reads 13-16% low
 // there, as voxels clipped at a corner hold no sample). Points with NaN normals are skipped.
 double estimateSurfaceArea(const Cloud& cloud, const std::vector<int>& indices,
                            const std::vector<Eigen::Vector3f>& normals, double voxel);

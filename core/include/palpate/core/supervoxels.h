@@ -9,7 +9,7 @@
 
 namespace palpate {
 
-// Our VCCS [20] with the paper's 39-D feature and distance (paper III-B, eq. 1-2; DESIGN.md
+// Our VCCS [20] with the paper's 39-D feature and distance (paper III-B, eq. 1-2; docs/method.md
 // "Supervoxels"), on pcl::octree::OctreePointCloudAdjacency voxels.
 struct SupervoxelParams {
   double voxel_resolution = 0.005;     // V_res (m), (0, 1)

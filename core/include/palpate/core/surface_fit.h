@@ -67,7 +67,7 @@ SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
                          const SurfaceFitParams& params = {});
 
 // Samples the surface on an nx x ny grid spanning [x0, x1] x [y0, y1] (edges included), with
-// normals from the surface derivatives (DESIGN: 20 x 20 in pad coordinates). nx, ny >= 2.
+// normals from the surface derivatives (default: 20 x 20 in pad coordinates). nx, ny >= 2.
 pcl::PointCloud<pcl::PointNormal> sampleSurface(const BSplineHeightField& surface, int nx, int ny,
                                                 double x0, double x1, double y0, double y1);
 inline pcl::PointCloud<pcl::PointNormal> sampleSurface(const BSplineHeightField& surface,

@@ -1,7 +1,9 @@
 #pragma once
 
-// What one probe recorded, in the form the metrics need (paper IV; DESIGN.md "Tactile pads").
-// The hardware layer converts its ProbeRecord into this; core knows nothing of devices.
+// The one pad and probe model of Palpate (docs/architecture.md "Libraries and layers"): the pad's
+// geometry and what one probe recorded, in the form the metrics need (paper IV). The hardware
+// layer fills a ProbeObservation from its devices, the study stores it, the metrics and the GUI
+// read it; core knows nothing of devices.
 
 #include <array>
 #include <string>
@@ -11,7 +13,7 @@
 
 namespace palpate {
 
-// Geometry of one tactile pad (DESIGN.md "Hardware facts"). The pad frame: origin at the centre of
+// Geometry of one tactile pad (docs/method.md "Hardware facts"). The pad frame: origin at the centre of
 // the active area, x along the 55 mm side, y along the 30 mm side, z out of the pad towards the
 // object (m). The pressure image has `rows` along y and `cols` along x: taxel (r, c) is centred at
 // x = -length/2 + (c + 0.5) length/cols, y = -width/2 + (r + 0.5) width/rows.
@@ -22,25 +24,41 @@ struct PadGeometry {
   int cols = 18;                        // taxels along x (so theta = 0 in the GLCM runs along x)
   double max_pressure_kpa = 34.473786;  // sensor full scale, 5 psi (kPa)
 
+  int taxels() const { return rows * cols; }
   double pitchX() const { return length / cols; }       // m
   double pitchY() const { return width / rows; }        // m
+  double taxelArea() const { return pitchX() * pitchY(); }  // m^2
   Eigen::Vector2d taxelCentre(int row, int col) const;  // (x, y) in the pad frame (m)
+  // The same centre on the uncompressed sensing surface (z = 0) in the pad frame (m).
+  Eigen::Vector3d taxelCentre3d(int row, int col) const;
 };
 
 // One pad's observation during a probe (the peak frame of the squeeze).
 struct PadObservation {
-  // Calibrated pressure (kPa), rows x cols of PadGeometry (10 x 18). NaN marks a taxel without a
-  // reading (dead or masked): it takes part in no GLCM pair.
-  Eigen::MatrixXd pressure_kpa;
+  // Calibrated pressure (kPa), rows x cols of PadGeometry (10 x 18); all zero until the pad has
+  // recorded (a probe that faulted before). NaN marks a taxel without a reading (dead or masked):
+  // it takes part in no GLCM pair.
+  Eigen::MatrixXd pressure_kpa = Eigen::MatrixXd::Zero(PadGeometry{}.rows, PadGeometry{}.cols);
   // 3D localized contact points in the pad frame (m): taxels in contact, placed by the pad pose and
   // the foam compression. Empty when the pad touched nothing.
   std::vector<Eigen::Vector3d> contact_points;
 };
 
+// The steps a probe can fail in, as the store, the probe files and the report name them (the
+// hardware's finer steps map onto these: preparing and the pre-grasp move count as "approach",
+// recording as "squeeze").
+inline constexpr std::array<const char*, 5> kProbeFaultSteps = {"approach", "close", "squeeze",
+                                                               "release", "retreat"};
+
 // One executed grasp: the two pads' observations (pad 0 and pad 1 in the order the hardware
-// reports them; the descriptor concatenates them in that order).
+// reports them; the descriptor concatenates them in that order) and whether the probe ran to its
+// end. A faulted probe's pads are no tactile data.
 struct ProbeObservation {
   int grasp_id = -1;
+  bool ok = true;          // false: a device faulted; `fault` says why, `fault_step` where
+  std::string fault;       // e.g. "gripper: object lost", "" when ok
+  std::string fault_step;  // one of kProbeFaultSteps, "" when ok
+  double width_m = 0.0;    // jaw opening at the peak of the squeeze (m)
   std::array<PadObservation, 2> pads;
 };
 
@@ -49,13 +67,7 @@ struct ProbeObservation {
 void checkPadObservation(const PadObservation& pad, const PadGeometry& geometry,
                          const std::string& what);
 
-// JSON exchange format of a probe, one file per probe (documented in the report; hardware may
-// write it, `palpate compare --probes` reads it):
-//   {"grasp_id": 12,
-//    "pads": [{"pressure_kpa": [[18 numbers] x 10 rows], "contact_points_m": [[x, y, z], ...]},
-//             {...}]}
-// null in pressure_kpa stands for NaN. Throws palpate::Error on a missing file or a bad layout.
-ProbeObservation readProbeObservationJson(const std::string& path);
-void writeProbeObservationJson(const std::string& path, const ProbeObservation& probe);
+// A probe file (one executed grasp) is read and written by the file-format module:
+// file_formats.h, readProbeFile / writeProbeFile ("palpate probe 1").
 
 }  // namespace palpate

@@ -1,6 +1,6 @@
 #pragma once
 
-// Tactile descriptor (paper IV, eq. 4; DESIGN.md "Metrics"): each pad's fitted contact surface,
+// Tactile descriptor (paper IV, eq. 4; docs/method.md "Metrics"): each pad's fitted contact surface,
 // sampled on a grid in pad coordinates with normals from its derivatives, encoded as a PCL
 // Viewpoint Feature Histogram (308 bins) seen from 0.1 m above the pad centre; the two pads'
 // histograms concatenated give 616 numbers. A probe whose pads did not both touch the object has no
@@ -25,11 +25,11 @@ constexpr int kTactileDescriptorSize = 2 * kVfhBins;  // 616
 
 struct TactileDescriptorParams {
   SurfaceFitParams fit;                // includes the pad geometry
-  int grid_x = 20;                     // samples along x (DESIGN: 20), >= 2
-  int grid_y = 20;                     // samples along y (DESIGN: 20), >= 2
+  int grid_x = 20;                     // samples along x (default: 20), >= 2
+  int grid_y = 20;                     // samples along y (default: 20), >= 2
   double viewpoint_height = 0.1;       // viewpoint above the pad centre along pad z (m)
-  std::size_t min_contact_points = 3;  // fewer contact points on a pad = no contact, >= 1
-  // false: the grid spans the whole pad (DESIGN); true: only the contact points' bounding box
+  std::size_t min_contact_points = 1;  // fewer contact points on a pad = no contact, >= 1
+  // false: the grid spans the whole pad (docs/method.md "Metrics"); true: only the contact points' bounding box
   // (widened to at least two taxel pitches), which keeps the extrapolated part out of the VFH.
   bool sample_contact_bounds = false;
   bool normalize_distance = false;  // PCL VFHEstimation defaults

@@ -9,7 +9,7 @@
 
 namespace palpate {
 
-// Tactile grasp poses (paper III-C; DESIGN.md "Tactile grasp poses" and "Grasp frame").
+// Tactile grasp poses (paper III-C; docs/method.md "Tactile grasp poses" and "Grasp frame").
 struct TactilePoseParams {
   // Match radius = clamp(max member distance to the centroid, min_radius, max_radius) (m).
   double min_radius = 0.01;

@@ -52,6 +52,9 @@ struct TactileComparisonParams {
   TactileDescriptorParams descriptor;
   GlcmParams glcm;
   WilcoxonParams wilcoxon;
+  // What the two sets are called in the missing reasons ("<label> probe: ...").
+  std::string algorithm_label = "algorithm";
+  std::string human_label = "human";
 };
 
 // The tactile figures of one matched pair. Missing values are NaN with a reason.
@@ -82,7 +85,9 @@ struct TactileComparison {
   WilcoxonResult entropy_test;                 // algorithm vs matched human probe entropy
 };
 
-// Probes are found by grasp id within each set; a grasp without a probe is reported as missing.
+// Probes are found by grasp id within each set; a grasp without a probe is reported as missing,
+// and so is a faulted probe (ok = false: "probe faulted at <step>: <fault>"), whose pads are no
+// tactile data.
 // Throws palpate::Error for duplicate probe ids within a set, a probe for a grasp not in its set,
 // or malformed observations.
 TactileComparison compareTactile(const TrialMetrics& metrics, const std::vector<Grasp>& human,

@@ -30,9 +30,11 @@ struct GraspScores {
   double antipodal = 0.0;      // fraction of contact normals inside the friction cones, [0, 1]
   double approach_angle = 0.0; // angle between approach and straight down (rad)
   double config_distance = 0.0;// joint-space distance from the arm's home (rad); 0 without IK
+  double pad_coverage = 0.0;   // fraction of the pad area facing object points, [0, 1]
+                               // (core/pad_footprint.h; 0 when unknown)
 };
 
-// A parallel-jaw grasp (DESIGN.md "Grasp frame"): origin midway between the two pad centres,
+// A parallel-jaw grasp (docs/method.md "Grasp frame"): origin midway between the two pad centres,
 // x = approach (towards the object), y = closing direction (finger to finger), z = hand axis.
 struct Grasp {
   int id = -1;

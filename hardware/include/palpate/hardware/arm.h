@@ -18,7 +18,7 @@ enum class MotionKind {
 };
 
 // Tolerances for "the pose was reached": the real Gen3 can report ACTION_END without reaching the
-// target (DESIGN.md "Hardware facts"), so every move is checked against the feedback pose.
+// target (docs/method.md "Hardware facts"), so every move is checked against the feedback pose.
 struct ArmTolerances {
   double position = 1e-3;                 // m
   double orientation = 0.5 * M_PI / 180;  // rad

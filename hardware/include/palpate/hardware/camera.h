@@ -4,22 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "palpate/core/camera_file.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/types.h"
 #include "palpate/hardware/device.h"
 
 namespace palpate::hw {
-
-// Pinhole intrinsics of the depth stream; defaults are the Kinova vision module's depth sensor
-// (DESIGN.md "Wrist camera": 480 x 270, fx = fy = 360.01, cx 243.87, cy 137.92, >= 18 cm).
-struct CameraIntrinsics {
-  int width = 480;
-  int height = 270;
-  double fx = 360.01, fy = 360.01;  // px
-  double cx = 243.87, cy = 137.92;  // px
-  double min_range = 0.18;          // m, nearer returns are missing
-  double max_range = 3.0;           // m
-};
 
 // One RGB-D capture: an organized cloud in the camera's optical frame (x right, y down, z
 // forward; NaN where there is no return), plus the camera pose when it is known. It is what

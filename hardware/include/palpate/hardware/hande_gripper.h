@@ -1,10 +1,8 @@
 #pragma once
 
-#include <memory>
 #include <string>
 
 #include "palpate/hardware/gripper.h"
-#include "palpate/hardware/hande_model.h"
 #include "palpate/hardware/hande_registers.h"
 
 namespace palpate::hw {
@@ -17,7 +15,8 @@ struct HandEGripperParams {
 
 // The Hand-E protocol above the transport: activation sequence (clear, rACT, wait for gSTA = 3),
 // motion requests, status decoding, gFLT -> kDeviceFault. Backends move the six register bytes:
-// HandEModbus over a serial line (libmodbus), SimHandE in process.
+// HandEModbus over a serial line (libmodbus); the simulator's SimHandE (palpate_hardware_sim) in
+// process.
 class HandEGripper : public Gripper {
  public:
   HandEGripper(std::string name, ClockPtr clock, HandEGripperParams params);
@@ -40,25 +39,6 @@ class HandEGripper : public Gripper {
   Status toState(const HandERegisters& registers, GripperState& state);
   HandEGripperParams params_;
   HandECommand last_;
-};
-
-// The in-process simulated Hand-E: the same registers as the real one, answered by a HandEModel
-// (which the tests and the simulated world share). Link faults can be injected.
-class SimHandE final : public HandEGripper {
- public:
-  SimHandE(std::shared_ptr<HandEModel> model, ClockPtr clock, HandEGripperParams params = {});
-  // While set, every register access fails as a dead link (kTimeout after one poll period).
-  void setLinkDown(bool down) { link_down_ = down; }
-  HandEModel& model() { return *model_; }
-
- protected:
-  Status writeOutputs(const HandERegisters& registers) override;
-  Status readInputs(HandERegisters& registers) override;
-  bool linkOpen() const override { return true; }
-
- private:
-  std::shared_ptr<HandEModel> model_;
-  bool link_down_ = false;
 };
 
 }  // namespace palpate::hw

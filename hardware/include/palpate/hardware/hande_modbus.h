@@ -10,7 +10,7 @@ namespace palpate::hw {
 
 struct HandEModbusParams {
   std::string device;  // serial device path, e.g. /dev/ttyUSB0 (or a pty slave)
-  int baud = 115200;   // 8N1 (DESIGN.md)
+  int baud = 115200;   // 8N1 (docs/method.md)
   std::uint8_t slave = kHandESlave;
   Duration response_timeout = std::chrono::milliseconds(200);  // per transaction, > 0
   int retries = 2;  // extra attempts after a timeout or bad CRC, >= 0

@@ -5,7 +5,7 @@
 
 namespace palpate::hw {
 
-// Robotiq Hand-E register map (DESIGN.md "Hardware facts"; Hand-E manual, Modbus RTU, slave 9).
+// Robotiq Hand-E register map (docs/method.md "Hardware facts"; Hand-E manual, Modbus RTU, slave 9).
 constexpr std::uint8_t kHandESlave = 9;
 constexpr std::uint16_t kHandEOutputAddress = 0x03E8;  // action requests, function 16
 constexpr std::uint16_t kHandEInputAddress = 0x07D0;   // status, function 3 or 4
@@ -56,14 +56,14 @@ HandEStatus decodeStatus(const HandERegisters& registers);
 const char* describeHandEFault(std::uint8_t code);
 
 // Mapping between register values and physical units. Widths are the separation of the pad
-// surfaces (m); the Hand-E stroke is 50 mm, 0.15 m/s, up to 130 N (DESIGN.md).
+// surfaces (m); the Hand-E stroke is 50 mm, 0.15 m/s, up to 130 N (docs/method.md).
 struct HandEGeometry {
   double open_width = 0.050;  // m at position 0
   double closed_width = 0.0;  // m at position 255
   double min_speed = 0.020;   // m/s at speed 0 (per jaw separation)
   double max_speed = 0.150;   // m/s at speed 255
-  double min_force = 20.0;    // N at force 0
-  double max_force = 130.0;   // N at force 255
+  double min_force = 20.0;    // N at force 0 (docs/method.md "Gripper force")
+  double max_force = 130.0;   // N at force 255 (about 130 N: docs/method.md "Robotiq Hand-E")
 
   double widthFor(std::uint8_t position) const;
   std::uint8_t positionFor(double width) const;  // clamped to the stroke

@@ -17,7 +17,7 @@ constexpr int kGen3Joints = 7;
 using JointVector = Eigen::Matrix<double, kGen3Joints, 1>;
 
 // Flange -> TCP for the Robotiq Hand-E with the tactile pads. The TCP is the grasp frame of
-// DESIGN.md ("Grasp frame"): origin midway between the pad centres, x = approach (the flange's z),
+// docs/method.md ("Grasp frame"): origin midway between the pad centres, x = approach (the flange's z),
 // y = closing direction (the flange's y), z = hand axis (x cross y = the flange's -x).
 // `pad_centre_depth` is the distance from the flange face to the pad centres along the flange z
 // (m). 0.135 m is an estimate for the Hand-E on Kinova's coupling: about 0.16 m from the flange to
@@ -64,7 +64,7 @@ struct GraspReach {
   double config_distance = 0.0;  // |q_grasp - home| (rad), for the pool's ranking cost
 };
 
-// Forward and inverse kinematics on KDL, from the DH table of DESIGN.md ("Hardware facts").
+// Forward and inverse kinematics on KDL, from the DH table of docs/method.md ("Hardware facts").
 // Owns the KDL chain; every call is const and thread-safe (solvers are made per call).
 class Gen3Kinematics {
  public:
@@ -99,7 +99,7 @@ class Gen3Kinematics {
   std::unique_ptr<Impl> impl_;
 };
 
-// The predicate generateGraspPool takes for optional reachability (DESIGN.md "Grasp pool").
+// The predicate generateGraspPool takes for optional reachability (docs/method.md "Grasp pool").
 std::function<bool(const Grasp&)> reachabilityPredicate(
     std::shared_ptr<const Gen3Kinematics> kinematics, const ReachParams& params = {});
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "palpate/core/file_formats.h"
+#include "palpate/core/tactile_data.h"
 #include "palpate/core/types.h"
 #include "palpate/hardware/arm.h"
 #include "palpate/hardware/gripper.h"
@@ -25,6 +27,9 @@ enum class ProbeStep {
   kDone,
 };
 const char* toString(ProbeStep step);
+// The step as a ProbeObservation names where a probe faulted: "approach" (prepare, pre-grasp,
+// approach), "close", "squeeze" (squeeze, record), "release", "retreat"; kDone -> "".
+const char* observationStepName(ProbeStep step);
 
 enum class ProbeOutcome { kContact, kNoContact, kFault };
 const char* toString(ProbeOutcome outcome);
@@ -36,10 +41,13 @@ struct ProbeParams {
   double close_speed = 0.02;          // m/s while closing onto the object, > 0
   double close_force = 20.0;          // N force limit while closing (the Hand-E minimum)
   double contact_pressure_kpa = 2.0;  // kPa on any taxel that counts as contact, > 0
-  double squeeze = 0.0015;            // m of further closing after contact, >= 0
-  double squeeze_force = 60.0;        // N force limit of the squeeze
-  int frames = 10;                    // tactile frames recorded per pad, >= 1
-  int tare_frames = 5;                // frames averaged for the tare, >= 1
+  // The squeeze after contact. 0 = force-limited, as the Hand-E does it: close on until the
+  // object pushes back with squeeze_force (the force register's setting; 20-130 N), the jaws
+  // stop there (gOBJ = 2). > 0: close at most this much further (m), the force still limiting.
+  double squeeze = 0.0;
+  double squeeze_force = 20.0;  // N, the grip force of the squeeze (docs/tactile_model.md)
+  int frames = 10;              // tactile frames recorded per pad, >= 1
+  int tare_frames = 5;          // frames averaged for the tare, >= 1
   Duration frame_period = std::chrono::milliseconds(10);  // between recorded frames
   Duration poll_period = std::chrono::milliseconds(5);    // gripper/pad polling while closing
   double contact_threshold_kpa = 0.5;                     // kPa for a contact point, >= 0
@@ -50,7 +58,8 @@ struct ProbeParams {
   FoamModel foam;  // for the contact points (the same model as the pads')
 };
 
-struct PadRecord {
+// The device-level detail behind one pad's observation.
+struct PadTrace {
   std::vector<PressureFrame> frames;   // recorded frames (tared, kPa)
   PressureFrame mean;                  // their mean
   std::vector<ContactPoint> contacts;  // from the mean frame
@@ -64,7 +73,11 @@ struct StepTiming {
 };
 
 struct ProbeRecord {
-  int grasp_id = -1;
+  // What the probe observed, in core's probe model: grasp id, ok / fault / fault_step (in
+  // observationStepName's words), the jaw width while recording and per pad the mean frame
+  // (rows x cols of the pad's geometry) with its contact points in the pad frame. The fields below
+  // are the device-level detail.
+  ProbeObservation observation;
   ProbeOutcome outcome = ProbeOutcome::kFault;
   Status fault;                             // why, when outcome == kFault
   ProbeStep fault_step = ProbeStep::kDone;  // the step it happened in
@@ -72,7 +85,7 @@ struct ProbeRecord {
   bool contact_by_pressure = false;         // the pressure threshold stopped the close
   double contact_width = 0.0;  // m, jaw width at first contact (no contact: where the close ended)
   double squeezed_width = 0.0;              // m, jaw width while recording
-  std::array<PadRecord, 2> pads;
+  std::array<PadTrace, 2> pads;
   Pose world_from_tcp = Pose::Identity();  // feedback pose at the grasp
   Pose world_from_base = Pose::Identity();
   std::vector<StepTiming> timings;
@@ -91,5 +104,22 @@ struct ProbeRig {
 // fault every device is stopped and deactivated (the faulty one stays in kError) and the record
 // names the fault and the step.
 ProbeRecord probeGrasp(const ProbeRig& rig, const Grasp& grasp, const ProbeParams& params = {});
+
+// A probe as its probe file (file_formats.h ProbeFile, "palpate probe 1"): the record's grasp id,
+// outcome, fault and squeezed width, each pad's recorded frames (t_s: seconds on the probe's
+// clock), and the device detail under "device" (outcome, fault code, contact flags and widths,
+// poses, step timings, per pad its pose and localized contacts in the pad, base and world frames).
+// `trial_id` is the plan's trial ("" outside a study).
+ProbeFile probeFileOf(const ProbeRecord& record, const std::string& trial_id);
+
+// What a probe file observed, in core's probe model: its grasp id, ok / fault and width, and per
+// pad that recorded frames their mean (pressure_kpa) and the contact points of that mean in the
+// pad frame (contactPoints with params.foam and params.contact_threshold_kpa). Every reader of
+// probe files derives the pads this way, so a file gives the same observation whoever wrote it.
+ProbeObservation observationOf(const ProbeFile& file, const ProbeParams& params);
+
+// The most frames a recording can take within params.record_timeout at params.frame_period
+// (frames x period <= timeout); more would always end in a timeout fault.
+int maxRecordFrames(const ProbeParams& params);
 
 }  // namespace palpate::hw

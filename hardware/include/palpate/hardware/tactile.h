@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "palpate/core/tactile_data.h"
 #include "palpate/core/types.h"
 #include "palpate/hardware/device.h"
 
@@ -13,38 +14,31 @@ namespace palpate::hw {
 
 constexpr double kPsiToKpa = 6.894757;
 
-// One tactile array (paper IV, DESIGN.md "Tactile pads"): 10 x 18 capacitive taxels over an active
-// area of 55 mm x 30 mm, 0-5 psi, 14-bit. Pad frame: origin at the centre of the uncompressed
-// sensing surface, n = z out of the pad towards the object, u = x along the 18 columns (55 mm,
-// the grasp's approach), v = y along the 10 rows (30 mm, along the hand axis).
-struct PadGeometry {
-  int rows = 10;          // taxels along v
-  int cols = 18;          // taxels along u
-  double length = 0.055;  // m along u (columns)
-  double width = 0.030;   // m along v (rows)
-
-  int taxels() const { return rows * cols; }
-  double pitchU() const { return length / cols; }
-  double pitchV() const { return width / rows; }
-  double taxelArea() const { return pitchU() * pitchV(); }  // m^2
-  // Centre of taxel (row, col) in the pad frame (z = 0).
-  Eigen::Vector3d taxelCentre(int row, int col) const;
-};
+// One tactile array (paper IV, docs/method.md "Tactile pads"): 10 x 18 capacitive taxels over an active
+// area of 55 mm x 30 mm, 0-5 psi, 14-bit. Its geometry and pad frame are core's PadGeometry
+// (palpate/core/tactile_data.h): origin at the centre of the uncompressed sensing surface, z out of
+// the pad towards the object, x along the 18 columns (55 mm, the grasp's approach), y along the 10
+// rows (30 mm, along the hand axis).
 
 // The compliant foam backing: pressure grows linearly with compression until the foam bottoms out
 // on the rigid finger. Shared by the simulator (compression -> pressure) and by the contact
 // reconstruction (pressure -> compression), so both agree by construction.
 struct FoamModel {
-  double thickness = 0.003;                      // m of foam under the sensing surface, > 0
-  double stiffness = 15000.0;                    // kPa per metre of compression (15 kPa/mm), > 0
-  double pressureKpa(double compression) const;  // unsaturated, compression clamped >= 0
+  // Assumed (no published figure: the paper's pads sit on foam "to allow compliance"); see
+  // docs/tactile_model.md "Foam" for the reasoning and how to measure them.
+  double thickness = 0.003;    // m of foam under the sensing surface, > 0
+  double stiffness = 15000.0;  // kPa per metre of compression (15 kPa/mm: 3 mm = 45 kPa), > 0
+  // Lateral spread of the load to the neighbouring taxels (Gaussian sigma, m, >= 0; 0 = each
+  // taxel from its own compression only). Half the thickness: docs/tactile_model.md "Foam".
+  double spread = 0.0015;
+  double pressureKpa(double compression) const;      // unsaturated, compression clamped >= 0
   double compressionFor(double pressure_kpa) const;  // clamped to [0, thickness]
 };
 
 // Counts -> pressure: p = (counts - offset) * kpa_per_count, clipped to [0, full_scale].
 struct TaxelCalibration {
   double kpa_per_count = 5.0 * kPsiToKpa / 14000.0;  // full scale at 14000 counts above the offset
-  double full_scale_kpa = 5.0 * kPsiToKpa;           // 5 psi = 34.47 kPa
+  double full_scale_kpa = 5.0 * kPsiToKpa;           // 5 psi = 34.47 kPa per taxel (paper IV)
   int max_count = 16383;                             // 14-bit
   std::vector<double> offset_counts;                 // per taxel (row-major); empty = all zero
 };
@@ -87,8 +81,8 @@ std::vector<ContactPoint> contactPoints(const PressureFrame& pressure, const Pos
                                         double threshold_kpa);
 
 // Pad frames in the grasp/TCP frame (x approach, y closing, z hand axis) with the pad surfaces
-// `width` apart: pad 0 at y = -width/2 facing +y (u = x, v = -z), pad 1 at +width/2 facing -y
-// (u = x, v = z). Columns run along the approach in both images.
+// `width` apart: pad 0 at y = -width/2 facing +y (pad x = TCP x, pad y = -TCP z), pad 1 at
+// +width/2 facing -y (pad x = TCP x, pad y = TCP z). Columns run along the approach in both images.
 Pose tcpFromPad(int pad, double width);
 
 // A tactile array. read() gives a raw frame; pressure() applies the calibration; tare() measures

@@ -44,6 +44,8 @@ struct AnalysisOptions {
   bool include_scripted = false;  // scripted participants are left out unless asked
   bool include_pilot = false;     // rehearsal data is left out unless asked
 };
+// Whether a record takes part in the analysis under `options`.
+bool includedInAnalysis(const MetricRecord& record, const AnalysisOptions& options);
 
 struct ObjectColumn {
   std::string name;
@@ -102,6 +104,20 @@ std::vector<Fig7Row> computeFig7(const std::vector<MetricRecord>& records,
                                  const std::vector<ObjectColumn>& objects, int trials,
                                  const AnalysisOptions& options = {});
 
+// What a results view shows of one compared condition against the human reference, straight
+// from a store (read-only use): the objects in study-file order, trials 1..n, Table I and the
+// Fig. 7 rows of every condition, and how many of the condition's metric rows went in.
+struct ConditionResults {
+  std::string condition;  // "algorithm" | "random" | "top_ranked"
+  std::vector<ObjectColumn> objects;
+  int trials = 0;
+  TableOne table;
+  std::vector<Fig7Row> fig7;
+  std::size_t records = 0;
+};
+ConditionResults loadConditionResults(const SessionStore& store, const std::string& condition,
+                                      const AnalysisOptions& options = {});
+
 // Inter-participant agreement: Table I metrics of each pair of participants (reference ->
 // other) per object and trial, from agreement records.
 struct AgreementCell {
@@ -116,5 +132,17 @@ struct AgreementCell {
 };
 std::vector<AgreementCell> computeAgreement(const std::vector<MetricRecord>& agreement_records,
                                             const AnalysisOptions& options = {});
+
+// Who the reference picks came from, for tables and plots (participant_label.cpp): "Human" when
+// every included finished trial was picked by a person, else "Participant (scripted: SOURCE)"
+// (sources joined by ", "; a pick file by its file name), or "Participant (human and scripted:
+// ...)" for a mix.
+std::string participantLabel(const SessionStore& store, const AnalysisOptions& options = {});
+// The same label for one trial's picks: "Human" when a person picked them, else "Participant
+// (scripted: SOURCE)"; "Participant" before the subject step.
+std::string participantLabel(const TrialRow& trial);
+// A condition as the report's tables name it: "Ours", "Random from pool", "Top-ranked from pool"
+// (any other name as it is).
+std::string conditionLabel(const std::string& condition);
 
 }  // namespace palpate::study

@@ -1,8 +1,9 @@
 #pragma once
 
-// Trial backends by name, for the command line and the GUI. "fake" (fake_backend.h) is built
-// in; the sim and real adapters over core + hardware register themselves here when they are
-// wired (registerTrialBackend("sim", ...) at start-up, before the first makeTrialBackend).
+// Trial backends by name, for the command line and the GUI. The registry starts empty: a program
+// registers what it offers at start-up, before the first makeTrialBackend, explicitly (no static
+// initialisers): registerSimulationBackends() of palpate_study_sim adds "sim" and "fake"; a real
+// robot's backend adds itself the same way (docs/architecture.md "How to add a trial backend").
 
 #include <functional>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 
-// Exports of a study store, for pandas and R (DESIGN.md "Study protocol", "Command-line
+// Exports of a study store, for pandas and R (docs/method.md "Study protocol", "Command-line
 // outputs"). Tidy CSV: one row per observation, a header line, RFC 4180 quoting, numbers with 17
 // significant digits (they re-import to the same doubles), missing values as empty fields (NA).
 //

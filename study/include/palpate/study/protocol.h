@@ -1,6 +1,6 @@
 #pragma once
 
-// The protocol engine (paper IV, DESIGN.md "Study protocol"): steps a trial through
+// The protocol engine (paper IV, docs/method.md "Study protocol"): steps a trial through
 //   capture -> pool -> algorithm and control selections -> subject selection (blind: the subject
 //   is told n_a only; exactly n_a picks) -> execution of every grasp -> metrics,
 // committing each step to the session store as it completes. Any step can be interrupted (a
@@ -32,10 +32,12 @@ struct SubjectView {
   std::size_t actions = 0;  // subject actions committed so far in this selection
 };
 
+// One subject action, from a scripted Subject or the GUI (ProtocolEngine::apply).
 struct SubjectAction {
-  enum class Kind { kSelect, kDeselect, kUndo, kViewChange, kConfirm };
+  using Kind = SubjectEventKind;
   Kind kind = Kind::kConfirm;
-  int grasp_id = -1;               // select / deselect
+  int grasp_id = -1;               // select / deselect / redo
+  bool picked = false;             // redo: the grasp's pick state after it
   Pose camera = Pose::Identity();  // view change: base_from_view camera pose
 };
 
@@ -82,6 +84,15 @@ class ProtocolEngine {
   void viewChange(std::int64_t trial_id, const Pose& camera);
   // Exactly n_a distinct picks, or palpate::Error and nothing written.
   void confirm(std::int64_t trial_id);
+  // One of the above by kind. A redo is recorded as the select (picked) or deselect it
+  // re-applies: a later undo then reverts it, as the store's replayPicks expects.
+  void apply(std::int64_t trial_id, const SubjectAction& action);
+
+  // The grasps execution probes, in order: the human's picks, then each condition's set in the
+  // study's order, every grasp once. Empty before the selections.
+  std::vector<int> probeOrder(std::int64_t trial_id) const;
+  // Those of probeOrder without a stored probe yet.
+  std::vector<int> probesRemaining(std::int64_t trial_id) const;
 
   void pause(std::int64_t trial_id, const std::string& reason);
   void redoCapture(std::int64_t trial_id, const std::string& reason);

@@ -1,6 +1,6 @@
 #pragma once
 
-// Scripted participants for headless runs and tests (DESIGN.md "Study protocol"). Their trials
+// Scripted participants for headless runs and tests (docs/method.md "Study protocol"). Their trials
 // are always recorded with subject_kind = "scripted" and are left out of human analyses unless
 // asked for.
 //
@@ -56,9 +56,17 @@ class PickFileParticipant : public Subject {
   std::map<std::tuple<std::string, std::string, int>, std::vector<int>> picks_;
 };
 
-// "scripted:policy" or "scripted:FILE" -> a subject for one participant. Throws palpate::Error
-// for anything else.
+// What a scripted participant may need besides its spec: the oracle (oracle_participant.h)
+// probes through the run's backend and records into its store.
+struct ScriptedContext {
+  SessionStore* store = nullptr;
+  TrialBackend* backend = nullptr;
+};
+
+// "scripted:policy", "scripted:oracle" (needs the context, simulator only) or "scripted:FILE" ->
+// a subject for one participant. Throws palpate::Error for anything else.
 std::unique_ptr<Subject> makeScriptedSubject(const std::string& spec,
-                                             const std::string& participant);
+                                             const std::string& participant,
+                                             const ScriptedContext& context = {});
 
 }  // namespace palpate::study

@@ -1,13 +1,16 @@
 #pragma once
 
-// The session store: one SQLite file per study (DESIGN.md "Study protocol"), in a folder
+// The session store: one SQLite file per study (docs/method.md "Study protocol"), in a folder
 //   STORE/study.sqlite     the database (WAL journal, foreign keys on, synchronous = FULL)
 //   STORE/clouds/*.pcd     captured clouds, referenced from the `clouds` table with a checksum
 //   STORE/study.lock       held (flock) by the one process that writes the study
 // Every change is one transaction that also records its event, committed before the call
 // returns, so killing the process at any moment loses nothing that was committed and never leaves
 // half a step. Opening checks, before writing anything, that the file is a Palpate study of a
-// schema this build knows, that it is writable and that no other process holds it.
+// schema this build knows, that SQLite finds it sound (quick_check), that it is writable and that
+// no other process holds it. A completed (or skipped) trial is checkpointed into study.sqlite, so
+// it survives the loss of the -wal file. Stored probes and clouds carry a checksum verified on
+// every read (docs/robustness.md).
 
 #include <cstdint>
 #include <map>
@@ -19,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "palpate/study/oracle_probe.h"
 #include "palpate/study/study_definition.h"
 #include "palpate/study/trial_backend.h"
 
@@ -28,7 +32,12 @@ class Database;
 
 namespace palpate::study {
 
-inline constexpr int kSchemaVersion = 1;
+namespace detail {
+struct StoreSql;
+}
+
+// 2: probes.checksum_fnv1a64; 3: pool_grasps.pad_coverage and oracle_probes (with checksums).
+inline constexpr int kSchemaVersion = 3;
 
 // Steps of a trial, in protocol order; a trial row's `step` is the next one to do.
 enum class TrialStep { kCapture, kPool, kSelect, kSubject, kExecute, kMetrics, kDone };
@@ -39,9 +48,12 @@ enum class TrialStatus { kPending, kActive, kPaused, kDone, kSkipped };
 const char* toString(TrialStatus status);
 TrialStatus trialStatusFromString(const std::string& s);
 
-// Subject actions stored as events (the GUI sends the same ones).
-enum class SubjectEventKind { kSelect, kDeselect, kUndo, kViewChange };
-const char* toString(SubjectEventKind kind);
+// What a subject does while picking: the one enum of the store, the protocol engine, the scripted
+// participants and the GUI. The store records select, deselect, undo and view changes as events
+// (addSubjectEvent); a redo is recorded as the select or deselect it re-applies, a confirm by
+// confirmHuman.
+enum class SubjectEventKind { kSelect, kDeselect, kUndo, kRedo, kViewChange, kConfirm };
+const char* toString(SubjectEventKind kind);  // "select", ..., "view_change", "confirm"
 
 struct StoreOptions {
   bool read_only = false;     // status, export, report: no lock, no write
@@ -89,10 +101,23 @@ struct StoredCapture {
   std::string source;
 };
 
+// The condition name of the subject's own set among a trial's selections (the others are the
+// study's conditions, toString(Condition)).
+inline constexpr const char* kHumanSelection = "human";
+
 struct StoredSelection {
-  std::string condition;  // "algorithm" | "random" | "top_ranked" | "human"
+  std::string condition;  // "algorithm" | "random" | "top_ranked" | kHumanSelection
   std::vector<int> grasp_ids;
   nlohmann::json details;
+};
+
+// One stored event (the store's journal of every change), for reports and checks.
+struct EventRow {
+  std::int64_t id = 0;
+  std::int64_t trial_id = 0;  // 0: not about a trial (e.g. a session's start)
+  std::string kind;           // "select", "view_change", "pause", "device_fault", ...
+  int grasp_id = -1;
+  nlohmann::json payload = nlohmann::json::object();
 };
 
 // A value of a query result (NULL, integer, real or text).
@@ -108,8 +133,8 @@ class SessionStore {
   static bool exists(const std::string& dir);
 
   // Creates the store for a validated definition: every participant and trial row (pending),
-  // in one transaction. Throws palpate::Error if a store exists there already or anything fails,
-  // and then leaves no database behind.
+  // in one transaction. Throws palpate::Error if a store exists there already, another process is
+  // creating or using it (study.lock), or anything fails, and then leaves no database behind.
   static void create(const std::string& dir, const StudyDefinition& def);
 
   // Opens an existing store. Throws palpate::Error (nothing changed) when: there is none, it is
@@ -129,8 +154,13 @@ class SessionStore {
   std::string definitionPath() const;
   std::string definitionHash() const;
   StudyDefinition definition() const;  // re-parsed (and re-validated) from the stored text
+  std::string title() const;           // the study's title, as stored
+  int trialsPerObject() const;
+  std::size_t sessionCount() const;  // process runs that opened the store for writing
 
   // A process run: software version, git revision, backend, seed, params, pilot, command line.
+  // The backend is part of the study's identity: throws palpate::Error (nothing written) when an
+  // earlier session ran another backend, since its rows would mix with this one's.
   std::int64_t beginSession(const std::string& backend, const nlohmann::json& backend_provenance,
                             const std::string& command);
   std::int64_t sessionId() const { return session_id_; }
@@ -152,6 +182,7 @@ class SessionStore {
   // ("selection_start" event with n_a: what the subject is told).
   void commitSelections(std::int64_t trial_id, std::int64_t pool_id,
                         const std::vector<StoredSelection>& selections);
+  // kind: select, deselect, undo or view change (palpate::Error for redo and confirm).
   void addSubjectEvent(std::int64_t trial_id, SubjectEventKind kind, int grasp_id,
                        const nlohmann::json& payload);
   // Throws palpate::Error (nothing written) unless picks are exactly n_a distinct pool grasps.
@@ -185,10 +216,21 @@ class SessionStore {
   std::vector<StoredSelection> selections(std::int64_t trial_id) const;  // incl. "human"
   // Subject events since the selection started, in order: (kind, grasp id).
   std::vector<std::pair<SubjectEventKind, int>> subjectEvents(std::int64_t trial_id) const;
+  // Throws palpate::Error when a stored probe does not match its checksum.
   std::vector<ProbeResult> probes(std::int64_t trial_id) const;
+  // Every event of one kind, in the order it was recorded (trial_id 0: of every trial).
+  std::vector<EventRow> events(const std::string& kind, std::int64_t trial_id = 0) const;
+  // The capture's file after checking that it exists and matches its recorded checksum; throws
+  // palpate::Error naming the file and the remedy otherwise.
+  std::string verifiedCaptureFile(std::int64_t trial_id, const StoredCapture& capture) const;
+  // Every problem found with the files and checksums of the current attempts: missing or changed
+  // capture files, probes that do not match their checksum. Empty when all is sound.
+  std::vector<std::string> verifyRecords() const;
 
-  // Generic read (exports, analysis, tests). Throws palpate::Error on a bad query.
-  SqlTable query(const std::string& sql) const;
+  // ---- the oracle participant's own probes of the whole pool (session_store_oracle.cpp) ----
+  // All of a trial's at once, one transaction, for its current pool; kept apart from `probes`.
+  void commitOracleProbes(std::int64_t trial_id, const std::vector<OracleProbe>& probes);
+  std::vector<OracleProbe> oracleProbes(std::int64_t trial_id) const;  // current pool, by id
   // Every table's rows in primary-key order without the columns named in `skip_columns` and
   // without the tables in `skip_tables`, as text (tests compare two stores with it).
   std::string dump(const std::vector<std::string>& skip_tables,
@@ -196,13 +238,21 @@ class SessionStore {
   std::string integrityCheck() const;  // "ok" when sound
 
  private:
+  // Generic read, for the study library's own exports and analysis only (through
+  // detail::StoreSql, store_internal.h): everything outside palpate_study uses the typed reads
+  // above. Throws palpate::Error on a bad query.
+  SqlTable query(const std::string& sql) const;
+  friend struct detail::StoreSql;
+
   void checkWritable() const;
+  void checkpoint();  // copies the WAL into study.sqlite (after a trial completes)
   std::int64_t insertEvent(std::int64_t trial_id, const std::string& kind, int grasp_id,
                            const nlohmann::json& payload);
   std::string dir_;
   StoreOptions options_;
   std::unique_ptr<SQLite::Database> db_;
   int lock_fd_ = -1;
+  int schema_ = 0;  // the file's schema version when opened
   std::int64_t session_id_ = 0;
 };
 

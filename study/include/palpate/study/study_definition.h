@@ -1,9 +1,9 @@
 #pragma once
 
-// A study definition (DESIGN.md "Study protocol", paper IV): the human-edited YAML file that says
-// which objects are presented, how often, to whom, on which robot backend and with which method
-// parameters. Loading validates everything before anything is written anywhere; a mistake throws
-// palpate::Error naming the file, the line and the field.
+// A study definition (docs/method.md "Study protocol", paper IV): the human-edited YAML file that
+// says which objects are presented, how often, to whom, on which robot backend and with which
+// method parameters. Loading validates everything before anything is written anywhere; a mistake
+// throws palpate::Error naming the file, the line and the field.
 
 #include <cstdint>
 #include <initializer_list>
@@ -19,7 +19,7 @@ namespace palpate::study {
 // The conditions a trial compares with the human subject's picks. Each picks exactly n_a grasps
 // from the same pool, n_a being the size of the algorithm's set (paper III-C).
 enum class Condition {
-  kAlgorithm,  // the paper's tactile grasps (issue 6 selection, through TrialBackend)
+  kAlgorithm,  // the paper's tactile grasps (selection, through TrialBackend)
   kRandom,  // n_a grasps drawn uniformly without replacement from the pool (seeded): chance level
   kTopRanked,  // the n_a pool grasps of lowest ranking cost (what GPD alone would execute)
 };
@@ -84,11 +84,14 @@ struct StudyDefinition {
                                     Condition::kTopRanked};
   std::vector<ObjectSpec> objects;
   std::vector<ParticipantSpec> participants;
-  // The method's parameters (saliency, pool, selection), opaque here: passed to the backend and
-  // stored verbatim for provenance. YAML mapping converted to JSON.
+  // The method's parameters (saliency, poses, pool, selection), opaque here: passed to the backend
+  // and stored verbatim for provenance. YAML mapping converted to JSON.
   nlohmann::json method = nlohmann::json::object();
   // Backend-specific settings (e.g. the fake backend's latency), also stored.
   nlohmann::json backend_params = nlohmann::json::object();
+  // The wrist camera a study captures from (camera_settings.h; docs/camera.md "In a study
+  // file"), as written in the file (validated when loaded); {} when the study has none.
+  nlohmann::json camera = nlohmann::json::object();
 };
 
 // Loads and validates a study file. Paths inside it are relative to the file's folder. Throws

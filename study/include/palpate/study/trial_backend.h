@@ -1,7 +1,7 @@
 #pragma once
 
 // What the protocol engine needs from perception, grasping, the robot and the metrics, as one
-// small interface (DESIGN.md "Data flow of one trial"). The real implementation is a thin adapter
+// small interface (docs/architecture.md "Data flow of one trial"). The real implementation is a thin adapter
 // over core (prepareScene, computeSaliency, tactilePoses, generateGraspPool, selectTactileGrasps,
 // computeTrialMetrics, compareTactile) and hardware (camera, arm, gripper, pads, probe); the fake
 // one (fake_backend.h) produces plausible synthetic data for tests and dry runs.
@@ -10,8 +10,9 @@
 // the step that was not committed and expects the same answer, so that a resumed study equals an
 // uninterrupted one. A failing device is not an exception: probe() reports a fault in its result.
 
-#include <array>
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "palpate/core/tactile_data.h"
 #include "palpate/core/types.h"
 #include "palpate/study/study_definition.h"
 
@@ -31,6 +33,9 @@ struct CaptureRequest {
   Pose base_from_object = Pose::Identity();  // where it was placed (objectPose())
   std::uint64_t seed = 0;                    // capture noise / simulator seed
   int attempt = 0;                           // 0, then 1, 2, ... after "redo capture"
+  // A folder of the store for this attempt's raw files (a real camera's capture.pcd and
+  // camera.json); the backend creates it if it writes any. "" = keep none.
+  std::string record_dir;
 };
 
 struct CaptureResult {
@@ -46,23 +51,10 @@ struct AlgorithmSelection {
   nlohmann::json details = nlohmann::json::object();
 };
 
-// One tactile pad's record of a probe: the peak frame of the squeeze (DESIGN.md "Tactile pads").
-struct PadRecord {
-  static constexpr int kRows = 10;  // taxels along the pad's 30 mm side
-  static constexpr int kCols = 18;  // taxels along the 55 mm side
-  Eigen::MatrixXd pressure_kpa = Eigen::MatrixXd::Zero(kRows, kCols);  // calibrated (kPa)
-  std::vector<Eigen::Vector3d> contact_points;  // localized contacts, pad frame (m)
-};
-
-// One executed grasp.
-struct ProbeResult {
-  int grasp_id = -1;
-  bool ok = true;                 // false: the device faulted; `fault` says why, `fault_step` where
-  std::string fault;              // e.g. "gripper: object lost", "" when ok
-  std::string fault_step;         // "approach" | "close" | "squeeze" | "release" | "retreat" | ""
-  double width_m = 0.0;           // gripper opening at the peak of the squeeze (m)
-  std::array<PadRecord, 2> pads;  // finger 0 and finger 1, in the order the hardware reports
-};
+// One executed grasp: core's probe model (palpate/core/tactile_data.h), the same record the
+// hardware fills and the metrics read. `ok` false: the device faulted, `fault` says why and
+// `fault_step` where; the pads are then no tactile data.
+using ProbeResult = ProbeObservation;
 
 // One grasp of a compared set matched to its nearest reference grasp (paper IV, Table I, Fig. 7).
 // Missing values (a faulted probe, a pad that touched nothing) are NaN with a reason.
@@ -77,6 +69,23 @@ struct MatchMetrics {
   double entropy_bits = 0.0;            // eq. 5-6, the compared grasp's probe (mean of its pads)
   double reference_entropy_bits = 0.0;  // the reference grasp's probe
   std::string missing_reason;
+};
+
+// One trial's execution step: the grasps still to probe, in order (the subject's picks first,
+// then each condition's; a grasp in several sets once), with what a runner needs to know.
+struct ExecutionRequest {
+  std::int64_t trial_id = 0;
+  std::string participant, object;
+  int trial_index = 0;                     // 0-based
+  const CaptureResult* capture = nullptr;  // the trial's capture
+  struct Item {
+    Grasp grasp;
+    std::uint64_t seed = 0;               // the probe's seed (trial seed and grasp id)
+    std::vector<std::string> conditions;  // "human" and the conditions whose set has it
+    bool done = false;                    // already probed (in the store)
+  };
+  std::vector<Item> items;   // every grasp of the trial, in execution order
+  std::string exchange_dir;  // a folder of the store for this trial's files (created)
 };
 
 class TrialBackend {
@@ -104,9 +113,26 @@ class TrialBackend {
   virtual ProbeResult probe(const CaptureResult& capture, const Grasp& grasp,
                             std::uint64_t seed) = 0;
 
+  // The execution step: probes the items not done, in order, handing each result to `commit`
+  // (which stores it) as soon as it is there. Returns false when `stop` was set before the end.
+  // The default calls probe() item by item; a backend whose arm is driven from outside (the
+  // external backend) overrides it to hand the whole plan over at once.
+  virtual bool execute(const ExecutionRequest& request,
+                       const std::function<void(const ProbeResult&)>& commit,
+                       const std::atomic<bool>* stop) {
+    for (const auto& item : request.items) {
+      if (item.done) continue;
+      if (stop && stop->load()) return false;
+      ProbeResult r = probe(*request.capture, item.grasp, item.seed);
+      r.grasp_id = item.grasp.id;
+      commit(r);
+    }
+    return true;
+  }
+
   // Matches every grasp of `compared` to its nearest `reference` grasp (by origin distance, ties
   // by phi) and compares their probes (given by grasp id; a grasp may have a faulted probe).
-  // The real backend calls core's computeTrialMetrics + compareTactile (issue 6).
+  // The real backend calls core's computeTrialMetrics + compareTactile.
   virtual std::vector<MatchMetrics> compare(const std::vector<Grasp>& reference,
                                             const std::vector<ProbeResult>& reference_probes,
                                             const std::vector<Grasp>& compared,

@@ -1,4 +1,4 @@
-# A Palpate study definition (DESIGN.md "Study protocol", paper IV). Paths are relative to this
+# A Palpate study definition (docs/method.md "Study protocol", paper IV). Paths are relative to this
 # file. Validate and create its store:  palpate study new resources/studies/sample_study.yaml
 # Dry run with synthetic data:          palpate study run resources/studies/sample_study.yaml \
 #                                         --backend fake --participant scripted:policy
@@ -30,6 +30,10 @@ method:                          # the method's parameters, passed to the backen
     orientations: 8
   selection:
     n_per_pose: 3
+    # Departs from the paper for feasibility: n_a runs to ~180 on these objects, more than a person
+    # can pick with care. At most 20 grasps are kept (more votes, then smaller phi, distance, id);
+    # the paper study (paper_study.yaml) has no cap.
+    max_grasps: 20
 objects:                         # name (exports), abbreviation (Table I column), mesh, capture
   - {name: master_chef_can, abbreviation: mcc, mesh: ../samples/objects/ycb/002_master_chef_can.ply, capture: sim}
   - {name: cracker_box, abbreviation: box, mesh: ../samples/objects/ycb/003_cracker_box.ply, capture: sim}

@@ -4,7 +4,7 @@
 
 namespace palpate::widgets {
 
-// The 3D view's camera, in the base frame (m): what a "view change" event records (DESIGN.md
+// The 3D view's camera, in the base frame (m): what a "view change" event records (docs/method.md
 // "Study protocol": every view change is stored with its camera pose).
 struct CameraPose {
   Eigen::Vector3d position = Eigen::Vector3d(0, -1, 0);

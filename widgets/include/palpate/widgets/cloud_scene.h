@@ -52,14 +52,40 @@ class CloudScene {
   void setColorLayer(ColorLayer layer);
   ColorLayer colorLayer() const;
   bool hasLayer(ColorLayer layer) const;
+  // Point size (px). 0 (the default) = automatic: the cloud's median point spacing as it
+  // projects at the camera's focal distance, so neighbouring points touch and the surface reads as
+  // a surface (docs/subject_view.md). Throws palpate::Error for a negative size.
   void setPointSize(double pixels);
+  double pointSize() const;     // as drawn in the last frame (px)
+  double pointSpacing() const;  // the cloud's median nearest-neighbour distance (m), 0 = none
+  // Eye-dome lighting (vtkEDLShading): depth-based shading, so the unlit RGB points show their
+  // shape. On by default.
+  void setDepthShading(bool on);
+  bool depthShading() const;
+  // Headlight shading of the points through a normal per point (the cloud's own, else estimated
+  // once per cloud), for views that cannot run eye-dome lighting (CloudView). Off by default, so
+  // colours are drawn as they are.
+  void setSurfaceShading(bool on);
+  bool surfaceShading() const;
 
   void setTactilePoses(const std::vector<TactilePose>& poses);
-  // Replaces the pool's glyphs (all in state kGlyphPool).
+  // Replaces the pool's glyphs (all in state kGlyphPool). Each pool grasp is drawn as a light
+  // marker (its pad contacts joined by a line, a short stem along the approach); hovered and
+  // picked grasps also with their full gripper outline (docs/subject_view.md).
   void setGrasps(const std::vector<Grasp>& grasps, const GripperOutline& outline = {});
-  // One state per grasp (GlyphStateBits); throws palpate::Error when the size differs.
+  // One state per grasp (GlyphStateBits); throws palpate::Error when the size differs. A change
+  // of the hover only recolours markers and rebuilds the hovered outline.
   void setGlyphStates(const std::vector<std::uint8_t>& states);
   const std::vector<GlyphShape>& glyphShapes() const;
+  // The pool markers' opacity in [0, 1] (1 by default).
+  void setPoolOpacity(double opacity);
+  double poolOpacity() const;
+  // One flag per grasp: its marker is drawn faded because both its contacts are hidden behind the
+  // object from the current camera (updated before every frame).
+  const std::vector<char>& dimmedGlyphs() const;
+  // The object's depth as a view of width x height px sees it (for picking: markers behind the
+  // object are not picked through it). Cached until the camera, the size or the cloud changes.
+  const DepthOccluder& occluder(int width, int height) const;
 
   void setOverlayVisible(Overlay overlay, bool visible);
   bool overlayVisible(Overlay overlay) const;
@@ -67,8 +93,9 @@ class CloudScene {
   // Everything at once (what the offscreen renderer does).
   void setContent(const SceneContent& content);
 
-  // Camera. resetView fits what is shown keeping the view direction; standard views look at the
-  // centre of the cloud along the base frame's axes (Z up).
+  // Camera. resetView frames the object (the cloud, not the pool) to fill the view, keeping the
+  // view direction; standard views look at the object along the base frame's axes (Z up), framed
+  // the same way. Framing uses the renderer's aspect ratio (its window's size; 4:3 without one).
   void resetView();
   void setStandardView(StandardView view);
   CameraPose cameraPose() const;
@@ -80,6 +107,12 @@ class CloudScene {
   Eigen::Vector2d vtkWorldToDisplay(const Eigen::Vector3d& world) const;
 
   vtkRenderer* renderer() const;
+  // Brings what depends on the camera up to date (point size, dimming); done before every frame
+  // by an observer of the renderer, callable directly for a viewport of width x height px.
+  void updateForCamera(int width, int height);
+  // Geometry rebuilds so far (tests check that hover rebuilds only the highlight).
+  int markerRebuilds() const;
+  int outlineRebuilds() const;
 
  private:
   struct Impl;

@@ -15,10 +15,12 @@ namespace palpate::widgets {
 class GraspListModel;
 
 // The interactive 3D view (QVTKOpenGLNativeWidget): a cloud with toggleable colour layers and
-// overlays, the grasp glyphs of a GraspListModel (the truth), rotate / pan / zoom (VTK's trackball
-// camera), reset and standard views, hover highlight and click picking by a screen-space
-// nearest-glyph search. Without OpenGL it shows "3D view unavailable" and every call is a no-op
-// that returns empty values; nothing crashes.
+// overlays, the grasp markers of a GraspListModel (the truth), rotate / pan / zoom (VTK's
+// trackball camera), reset and standard views, hover highlight and click picking of the visible
+// marker nearest the cursor (docs/subject_view.md). Tab / Shift+Tab cycle the highlight through
+// the markers under the cursor, Space (or a click at the same spot) picks the highlighted one.
+// Without OpenGL it shows "3D view unavailable" and every call is a no-op that returns empty
+// values; nothing crashes.
 //
 // The view never changes pick state itself: a click emits glyphClicked(row) and the owner turns
 // it into a QUndoCommand (SubjectSelection::toggle).
@@ -30,6 +32,9 @@ class CloudView : public QWidget {
 
   bool glAvailable() const;
   QString unavailableReason() const;
+  // Multisamples of the 3D view's frame: VTK's default (8) on a GPU, 0 on a CPU rasterizer
+  // (GlSupport::software), where multisampling would multiply the cost of every frame.
+  int frameSamples() const;
 
   // Throws palpate::Error as CloudScene does.
   void setCloud(CloudConstPtr cloud, const PointLayers& layers = {});
@@ -44,6 +49,8 @@ class CloudView : public QWidget {
   void setGripperOutline(const GripperOutline& outline);
   void setOverlayVisible(Overlay overlay, bool visible);
   bool overlayVisible(Overlay overlay) const;
+  // The pool markers' opacity in [0, 1].
+  void setPoolOpacity(double opacity);
   // Clicks and hover do nothing while disabled (e.g. after the subject confirmed).
   void setPickingEnabled(bool enabled) { picking_enabled_ = enabled; }
   void setPickParams(const PickParams& params) { pick_params_ = params; }
@@ -55,8 +62,17 @@ class CloudView : public QWidget {
 
   // World -> widget pixels for the view as it is now (logical px, origin top-left).
   ViewProjection projection() const;
-  // The glyph a click at `pos` (widget px) would pick; index -1 for none.
+  // The glyph a click at `pos` (widget px) would pick (the nearest visible marker); index -1 for
+  // none.
   PickResult pickAt(const QPointF& pos) const;
+  // Every marker within the pick radius of `pos`, in the order Tab cycles through them: those
+  // with a visible contact first, each group nearest first.
+  std::vector<PickResult> candidatesAt(const QPointF& pos) const;
+  // The occluder of the current view (markers behind the object are hidden by it).
+  const DepthOccluder* occluder() const;
+  // Per row, a pixel on a visible part of its marker (ScreenPicker::visibleAnchors), NaN when
+  // none is visible: where a synthetic click on that marker lands.
+  std::vector<Eigen::Vector2d> visibleAnchors() const;
   // The cloud point under a click at `pos` (widget px; nearestProjectedPoint); -1 for none.
   int pointAt(const QPointF& pos, double radius_px = 6.0) const;
   // The VTK widget receiving mouse events (for synthetic clicks in tests); null without GL.
@@ -83,6 +99,8 @@ class CloudView : public QWidget {
   void syncGlyphs();
   void syncStates();
   void noteViewChange();
+  void hoverAt(const QPointF& pos);
+  void cycle(int step);
 
   struct Vtk;
   GraspListModel* model_;
@@ -95,6 +113,11 @@ class CloudView : public QWidget {
   bool picking_enabled_ = true;
   QPointF press_pos_;
   bool pressed_ = false;
+  // Tab cycling: the candidates under the cursor when the mouse last moved, and which is shown.
+  QPointF cursor_;
+  std::vector<PickResult> cycle_;
+  int cycle_pos_ = 0;
+  bool cycled_ = false;  // the highlight came from Tab, not from the nearest marker
   CameraPose last_camera_;
   QString unavailable_reason_;
 };

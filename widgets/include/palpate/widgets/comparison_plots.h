@@ -9,8 +9,8 @@ class QTableWidget;
 
 namespace palpate::widgets {
 
-// The paper's comparison figures as plain data (filled from the study's analysis, issue 7, which
-// uses issue 6's metrics). NaN = missing (shown as "-" / no bar).
+// The paper's comparison figures as plain data (filled from the study's analysis, which
+// uses core's metrics). NaN = missing (shown as "-" / no bar).
 
 // Table I: objects as columns, trials as rows; position error (m) and orientation error phi
 // (eq. 3, rad) of the algorithm's grasps to the nearest human grasp, averaged per object x trial.
@@ -33,6 +33,9 @@ struct Fig7Data {
   std::vector<std::string> objects;
   std::vector<std::vector<MeanSe>> human_entropy;      // [trial][object]
   std::vector<std::vector<MeanSe>> algorithm_entropy;  // [trial][object]
+  // Who picked the reference grasps: "Human", or e.g. "Participant (scripted: oracle)"
+  // (study::participantLabel); names the reference bars and the cosine plot's title.
+  std::string reference_label = "Human";
 };
 
 // Throw palpate::Error for ragged rows or mismatched sizes (naming the array and the sizes).

@@ -8,7 +8,7 @@ namespace palpate::widgets {
 
 // NOT a grasp pool: n gripper poses placed on seeded surface points, approach along the inward
 // normal, a random rotation about it, a fixed opening; no collision, width or antipodal check.
-// For demos, widget tests and screenshots until issue 4's generateGraspPool is merged; grasps are
+// For widget tests and screenshots that need no planner (core's generateGraspPool); grasps are
 // marked GraspSource::kImported so they cannot pass for a generated pool. Normals missing from
 // the cloud are replaced by the direction from the centroid. Same seed -> same poses. Throws
 // palpate::Error for an empty or all-NaN cloud or n == 0.

@@ -6,7 +6,9 @@ namespace palpate::widgets {
 
 struct GlSupport {
   bool available = false;
-  QString reason;  // why not, in words a user can act on
+  QString reason;         // why not, in words a user can act on
+  QString renderer;       // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  bool software = false;  // a CPU rasterizer (Mesa llvmpipe / softpipe / swrast)
 };
 
 // Whether the 3D view can run: an OpenGL 3.2 core context (VTK's need) can be created and made

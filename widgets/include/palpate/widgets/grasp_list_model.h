@@ -8,10 +8,10 @@
 
 namespace palpate::widgets {
 
-// The truth for the grasps shown in a view and their pick state (DESIGN.md: "a grasp-list model
+// The truth for the grasps shown in a view and their pick state (docs/method.md: "a grasp-list model
 // is the truth; a glyph layer draws it; picking edits the model"). Rows are the pool's order.
 // Subject picks keep the order in which they were made; algorithm picks come from the selection
-// (issue 6) and are set as a whole. The hovered row is view state, kept here so every view of the
+// and are set as a whole. The hovered row is view state, kept here so every view of the
 // same model highlights the same glyph.
 class GraspListModel : public QAbstractListModel {
   Q_OBJECT

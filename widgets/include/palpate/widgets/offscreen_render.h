@@ -9,7 +9,9 @@
 namespace palpate::widgets {
 
 // Whether an X display answers (VTK 9.1 from Debian renders through GLX only: no EGL, no
-// OSMesa; DESIGN.md "Verified on this kind of machine"). `reason` says why not.
+// OSMesa; docs/method.md "Verified on this kind of machine"). `reason` says why not. The
+// connection that answered stays open until the process exits, so the X server cannot reset
+// under the connections Qt and VTK open next (docs/architecture.md, rendering without a desktop).
 bool xDisplayAvailable(std::string* reason = nullptr);
 
 struct RenderOptions {
@@ -20,7 +22,10 @@ struct RenderOptions {
   bool color_bar = true;      // with the saliency layer
   bool tactile_poses = true;  // when the content has poses
   bool pool = true;           // when the content has grasps
-  double point_size = 3.0;    // px, > 0
+  bool algorithm_picks = true;  // the algorithm's picks in blue (false: drawn as pool grasps)
+  bool depth_shading = true;    // eye-dome lighting (CloudScene::setDepthShading)
+  double pool_opacity = 1.0;    // [0, 1]
+  double point_size = 0.0;      // px, >= 0; 0 = from the cloud's spacing (CloudScene)
 };
 
 struct RenderedImage {
@@ -32,6 +37,8 @@ struct RenderedImage {
 // Renders the content in an offscreen VTK window: an explicit Render(), then
 // vtkWindowToImageFilter reads the frame back. Throws palpate::Error when no X display answers
 // (remedy: run under Xvfb, e.g. xvfb-run), for bad options, or for a layer the content lacks.
+// The camera is the standard view framed on the object (the cloud, not the pool), so a render
+// with and one without the pool share it exactly.
 RenderedImage renderOffscreen(const SceneContent& content, const RenderOptions& options = {});
 
 // Writes an image as PNG (vtkPNGWriter); throws palpate::Error when the file cannot be written.

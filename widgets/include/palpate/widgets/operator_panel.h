@@ -13,13 +13,15 @@ class QPushButton;
 namespace palpate::widgets {
 
 class PadView;
+class ProbeInspector;
 class StudyController;
 class StudyNavigator;
 
 // The operator's side of a study (paper IV): the navigator (objects x trials with status), the
 // pipeline with a progress bar and cancel, handing the view to the subject and taking it back,
-// the execution of the conditions with progress and abort, and the live pressure images of both
-// pads as each grasp is probed. Buttons call the StudyController; no study logic lives here.
+// the execution of the conditions with progress and abort, and the trial's probes (ProbeInspector:
+// its executed grasps by condition, each one's pad images, entropy and matched pair; the newest
+// live while the conditions execute). Buttons call the StudyController; no study logic lives here.
 class OperatorPanel : public QWidget {
   Q_OBJECT
  public:
@@ -40,7 +42,8 @@ class OperatorPanel : public QWidget {
   QPushButton* executeButton() const { return execute_; }
   QPushButton* abortButton() const { return abort_; }
   QProgressBar* progressBar() const { return progress_; }
-  PadView* padView() const { return pads_; }
+  PadView* padView() const;
+  ProbeInspector* probeInspector() const { return probes_; }
   QString statusText() const;
 
  signals:
@@ -53,6 +56,9 @@ class OperatorPanel : public QWidget {
  private:
   void updateButtons();
   void showError(const QString& text);
+  // Reads the selected trial's probes into the inspector (only while idle: a running job owns
+  // the store).
+  void loadProbes();
 
   StudyController* controller_;
   StudyNavigator* navigator_;
@@ -65,7 +71,7 @@ class OperatorPanel : public QWidget {
   QPushButton* practice_;
   QPushButton* execute_;
   QPushButton* abort_;
-  PadView* pads_;
+  ProbeInspector* probes_;
   std::int64_t trial_ = 0;
   study::TrialRow row_;  // the selected trial as last read while idle
   bool have_row_ = false;

@@ -5,32 +5,47 @@
 #include <Eigen/Core>
 #include <QWidget>
 
+#include "palpate/core/tactile_data.h"
+
 namespace palpate::widgets {
 
-// The pressure images of both tactile pads (10 x 18 taxels each, DESIGN.md "Tactile pads") as
-// heat maps side by side, updated after every probe. Colour scale: the sensor's fixed range,
-// 0-5 psi = 0-34.47 kPa (the same limits the entropy quantizes with, eq. 5-6).
+// The pressure images of both tactile pads (core's PadGeometry: 10 x 18 taxels each) as heat maps
+// side by side, updated after every probe or for a probe chosen in the operator's list. Colour
+// scale: the sensor's fixed range, 0-5 psi = 0-34.47 kPa (PadGeometry::max_pressure_kpa, the
+// limits the entropy quantizes with, eq. 5-6). A taxel without a reading (NaN) is grey; a probe's
+// contact taxels are outlined.
 class PadView : public QWidget {
   Q_OBJECT
  public:
-  static constexpr double kFullScaleKpa = 34.47;
-
   explicit PadView(QWidget* parent = nullptr);
 
-  // Throws palpate::Error unless both images are 10 x 18 and finite.
+  const PadGeometry& geometry() const { return geometry_; }
+  // Throws palpate::Error unless both images are rows x cols of the pad and finite.
   void setPressure(const Eigen::MatrixXd& pad0_kpa, const Eigen::MatrixXd& pad1_kpa,
                    const QString& caption = {});
-  void clear();
+  // A stored probe: both images (NaN taxels allowed) and its contact taxels marked. Throws
+  // palpate::Error unless both images are rows x cols of the pad.
+  void setProbe(const ProbeObservation& probe, const QString& caption = {});
+  // No images, the caption only (e.g. "No probes executed yet for this trial").
+  void clear(const QString& caption = "No probe yet");
   const Eigen::MatrixXd& pressure(int pad) const { return pads_.at(pad); }
   QString caption() const { return caption_; }
+  // Per pad, which taxels are marked as in contact (rows x cols, true = contact).
+  const Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>& contacts(int pad) const {
+    return contacts_.at(pad);
+  }
+  // The taxel (row, col) under a contact point in the pad frame (m); (-1, -1) outside the pad.
+  static std::array<int, 2> taxelOf(const Eigen::Vector3d& point, const PadGeometry& geometry);
 
-  QSize sizeHint() const override { return {360, 150}; }
+  QSize sizeHint() const override { return {360, 170}; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;
 
  private:
+  PadGeometry geometry_;
   std::array<Eigen::MatrixXd, 2> pads_;
+  std::array<Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>, 2> contacts_;
   QString caption_;
 };
 

@@ -20,7 +20,7 @@ ColorLayer colorLayerFromString(const std::string& text);
 
 // Per-point arrays behind the colour layers, each aligned with the cloud (same size) or empty when
 // that layer is not available. Labels < 0 mean "no label". These are the SaliencyMap's
-// regions.labels, supervoxels.point_supervoxel and saliency (issue 3).
+// regions.labels, supervoxels.point_supervoxel and saliency.
 struct PointLayers {
   std::vector<int> regions;
   std::vector<int> supervoxels;
@@ -42,7 +42,7 @@ enum class Overlay {
   kColorBar,        // the saliency colour bar (shown only with the saliency layer)
 };
 
-// Standard views along the base frame's axes (Z up, DESIGN.md "Frames").
+// Standard views along the base frame's axes (Z up, docs/method.md "Frames").
 enum class StandardView { kFront, kBack, kLeft, kRight, kTop, kBottom, kIsometric };
 const char* toString(StandardView view);
 

@@ -11,7 +11,7 @@
 
 #include "palpate/core/saliency.h"
 #include "palpate/core/types.h"
-#include "palpate/study/protocol.h"
+#include "palpate/study/operator_workflow.h"
 #include "palpate/study/session_store.h"
 #include "palpate/study/trial_backend.h"
 #include "palpate/widgets/camera_pose.h"
@@ -23,14 +23,15 @@ namespace palpate::widgets {
 
 struct SubjectEvent;
 
-// What the 3D view shows of a trial once its pipeline has run (operator and subject modes).
+// What the 3D view shows of a trial once its pipeline has run (operator and subject modes):
+// study::OperatorScene with the saliency map as point layers.
 struct TrialScene {
   std::int64_t trial_id = 0;
   CloudPtr cloud;      // the capture (base frame)
   PointLayers layers;  // regions, supervoxels, saliency of computeSaliency on the capture
   std::vector<TactilePose> tactile_poses;
   std::shared_ptr<const SaliencyMap> map;  // the layers' source (the inspector shows it)
-  SaliencyParams params;  // from the study's method block (study::methodParamsFromJson)
+  SaliencyParams params;                   // from the study's method block
   QString layers_note;    // why the layers are missing ("" when computed)
   GraspPool pool;
   std::vector<int> algorithm_ids;  // hidden from the subject
@@ -52,10 +53,11 @@ OpenedBackend openStudyBackend(const study::StudyDefinition& def, const std::str
 // z = away from the focal point (VTK's camera looks along -z), y = view up (orthogonalized).
 Pose cameraToPose(const CameraPose& camera);
 
-// The operator's handle on one study: the session store, the protocol engine and the backend.
-// Long work (the pipeline up to the subject, the execution of the conditions) runs in a worker
-// thread with progress and cancel; the subject's actions are committed on the GUI thread as they
-// happen (nothing else touches the engine then). Not re-entrant: one job at a time.
+// The GUI's handle on one study: study::OperatorWorkflow (which decides) over the session store
+// and the backend, run from Qt. Long work (the pipeline up to the subject, the execution of the
+// conditions) runs in a worker thread with progress and cancel; the subject's actions are
+// committed on the GUI thread as they happen (nothing else touches the engine then). Not
+// re-entrant: one job at a time.
 class StudyController : public QObject {
   Q_OBJECT
  public:
@@ -65,7 +67,8 @@ class StudyController : public QObject {
   ~StudyController() override;  // cancels and joins a running job
 
   study::SessionStore& store() { return *store_; }
-  const study::StudyDefinition& definition() const { return engine_->definition(); }
+  const study::StudyDefinition& definition() const { return workflow_->definition(); }
+  study::OperatorWorkflow& workflow() { return *workflow_; }
   std::string backendName() const;
   std::vector<study::TrialRow> trials() const { return store_->trials(); }
   bool busy() const { return busy_; }
@@ -103,12 +106,12 @@ class StudyController : public QObject {
   class Observer;
   void startJob(std::int64_t trial_id, std::function<bool()> job);
   void post(std::function<void()> fn);
-  TrialScene sceneOf(std::int64_t trial_id, bool with_layers);
+  TrialScene sceneOf(std::int64_t trial_id);
 
   std::unique_ptr<study::SessionStore> store_;
   std::unique_ptr<study::TrialBackend> backend_;
   std::unique_ptr<Observer> observer_;
-  std::unique_ptr<study::ProtocolEngine> engine_;
+  std::unique_ptr<study::OperatorWorkflow> workflow_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> busy_{false};
   QThread* thread_ = nullptr;

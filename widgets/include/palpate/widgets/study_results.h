@@ -9,7 +9,7 @@
 
 namespace palpate::widgets {
 
-// The study's analysis (issue 7: computeTableOne, computeFig7) in the shape the comparison
+// The study's analysis (computeTableOne, computeFig7) in the shape the comparison
 // widgets draw: one compared condition against the human reference, objects in study-file order,
 // trials 1..n. Cells nobody did are NaN ("-" / no bar).
 Table1Data table1FromStudy(const study::TableOne& table, const std::string& condition);
@@ -17,7 +17,7 @@ Fig7Data fig7FromStudy(const std::vector<study::Fig7Row>& rows,
                        const std::vector<study::ObjectColumn>& objects, int trials,
                        const std::string& condition);
 
-// Both, straight from a store (read-only use).
+// Both, from study::loadConditionResults on a store (read-only use).
 struct StudyResults {
   Table1Data table1;
   Fig7Data fig7;

@@ -4,14 +4,16 @@
 
 class QLabel;
 class QPushButton;
+class QSlider;
 
 namespace palpate::widgets {
 
 class SubjectSelection;
 
 // What the participant sees beside the 3D view (paper IV): instructions, "picked k of n_a",
-// Undo / Redo / Confirm. Confirm is enabled only with exactly n_a picks. No parameter and no
-// algorithm pick is shown here. The buttons call SubjectSelection; the panel holds no logic.
+// Undo / Redo / Confirm (Ctrl+Z or Z undoes) and the pool's opacity. Confirm is enabled only with
+// exactly n_a picks. No parameter and no algorithm pick is shown here. The buttons call
+// SubjectSelection; the panel holds no logic.
 class SubjectPanel : public QWidget {
   Q_OBJECT
  public:
@@ -20,7 +22,12 @@ class SubjectPanel : public QWidget {
   QPushButton* undoButton() const { return undo_; }
   QPushButton* redoButton() const { return redo_; }
   QPushButton* confirmButton() const { return confirm_; }
+  QSlider* opacitySlider() const { return opacity_; }
   QString countText() const;
+
+ signals:
+  // The pool opacity slider moved: opacity in [0, 1] for CloudView::setPoolOpacity.
+  void poolOpacityChanged(double opacity);
 
  private:
   void refresh();
@@ -32,6 +39,7 @@ class SubjectPanel : public QWidget {
   QPushButton* undo_;
   QPushButton* redo_;
   QPushButton* confirm_;
+  QSlider* opacity_;
 };
 
 }  // namespace palpate::widgets

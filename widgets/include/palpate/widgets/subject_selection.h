@@ -5,6 +5,7 @@
 #include <QObject>
 #include <QString>
 
+#include "palpate/study/session_store.h"
 #include "palpate/widgets/camera_pose.h"
 
 class QUndoStack;
@@ -13,10 +14,9 @@ namespace palpate::widgets {
 
 class GraspListModel;
 
-// One thing the subject did, in the order it happened; the session store (issue 7) commits each
-// one as it arrives (DESIGN.md "Study protocol").
-enum class SubjectEventKind { kSelect, kDeselect, kUndo, kRedo, kViewChange, kConfirm };
-const char* toString(SubjectEventKind kind);
+// One thing the subject did, in the order it happened; the session store commits each one as it
+// arrives (study::OperatorWorkflow::apply). The kinds are the study's (session_store.h).
+using study::SubjectEventKind;
 
 struct SubjectEvent {
   SubjectEventKind kind = SubjectEventKind::kSelect;

@@ -18,7 +18,7 @@ class QSlider;
 namespace palpate::widgets {
 
 // One slider of the inspector: a field of SaliencyParams over [min, max] in steps of `step`,
-// with its unit (DESIGN.md: "params structs with units").
+// with its unit (docs/method.md: "params structs with units").
 struct ParamSlider {
   std::string key;    // "voxel_resolution", ...
   std::string label;  // "V_res"
