@@ -552,7 +552,8 @@ const RegisterCommand kRegister("batch", [](CLI::App& parent) {
   cmd->add_flag("--on-table", o->on_table,
                 "Object clouds: shift each so that its lowest point is on the table z = 0");
   cmd->add_flag("--no-table", o->no_table, "Object clouds: no table check in the pool");
-  for (const char* flag : {"--normal-k", "--normal-radius"}) addMethodFlag(cmd, o->method, flag);
+  for (const char* flag : {"--normal-k", "--normal-radius", "--thinning"})
+    addMethodFlag(cmd, o->method, flag);
   cmd->add_option("--hand", o->hand, "Gripper geometry JSON (default: Robotiq Hand-E with pads)")
       ->check(CLI::ExistingFile);
   for (const char* flag : {"--samples", "--min", "--max", "--seed", "--threads", "--per-pose",

@@ -232,7 +232,7 @@ const RegisterCommand kRegister("saliency", [](CLI::App& parent) {
                   "With --object: base_from_camera as a 4x4 row-major matrix file")
       ->check(CLI::ExistingFile);
   for (const char* flag : {"--normal-k", "--normal-radius", "--interconnection-radius",
-                           "--interconnection-k", "--supervoxel-boundaries"}) {
+                           "--interconnection-k", "--supervoxel-boundaries", "--thinning"}) {
     addMethodFlag(cmd, o->method, flag);
   }
   cmd->callback([o] { runSaliency(*o); });

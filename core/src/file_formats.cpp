@@ -304,6 +304,7 @@ json saliencyRunJson(const SaliencyMap& map, std::size_t tactile_poses, double p
   }
   return {{"points", map.points},
           {"finite_points", map.finite_points},
+          {"computed_points", map.computed_points},
           {"regions_large", map.regions.large()},
           {"regions_small", map.regions.small()},
           {"edge_points", map.regions.edge_points},
@@ -313,7 +314,8 @@ json saliencyRunJson(const SaliencyMap& map, std::size_t tactile_poses, double p
           {"tactile_poses", tactile_poses},
           {"region_areas_m2", areas},
           {"timings_ms",
-           {{"neighbours", tm.neighbours},
+           {{"thinning", tm.thinning},
+            {"neighbours", tm.neighbours},
             {"normals", tm.normals},
             {"regions", tm.regions},
             {"areas", tm.areas},
@@ -321,6 +323,7 @@ json saliencyRunJson(const SaliencyMap& map, std::size_t tactile_poses, double p
             {"fpfh", tm.fpfh},
             {"supervoxels", tm.supervoxels},
             {"saliency", tm.saliency},
+            {"carry_back", tm.carry_back},
             {"poses", poses_ms},
             {"total", tm.total + poses_ms}}},
           {"params", saliencySummaryJson(params)}};

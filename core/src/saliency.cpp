@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <sstream>
 
 #include "neighbour_grid.h"
 #include "palpate/core/error.h"
+#include "thinning.h"
 
 namespace palpate {
 namespace {
@@ -32,15 +34,98 @@ void checkParams(const SaliencyParams& p) {
        << " must be in [0, 200] (0 = no limit)";
   } else if (!(p.sigma > 0.0 && p.sigma <= 1.0)) {
     os << "saliency: sigma = " << p.sigma << " m must be in (0, 1]; the default is 0.005";
+  } else if (!(p.thinning >= 0.0 && p.thinning <= 0.01)) {
+    os << "saliency: thinning = " << p.thinning
+       << " m must be in [0, 0.01] (0 = every point); the default is V_res / 4 = 0.00125";
   }
   if (!os.str().empty()) throw Error(os.str());
 }
 
-}  // namespace
+// The value map: exp(-d^2 / (2 sigma^2)), d the distance to the nearest salient point; 0 beyond
+// kSaliencyReach sigma. Counts the salient points.
+void fillValues(const Cloud& cloud, const SaliencyParams& params, SaliencyMap& map) {
+  const std::size_t n = cloud.size();
+  std::vector<int> salient_idx;
+  for (std::size_t i = 0; i < n; ++i)
+    if (map.salient[i]) salient_idx.push_back(static_cast<int>(i));
+  map.salient_points = salient_idx.size();
+  map.saliency.assign(n, 0.0f);
+  if (salient_idx.empty()) return;
+  const double inv2s2 = 1.0 / (2.0 * params.sigma * params.sigma);
+  const float reach = static_cast<float>(kSaliencyReach * params.sigma);
+  // Cells of at least reach / 3: a point far from every salient point looks at 7^3 cells.
+  const detail::NeighbourGrid grid(cloud, salient_idx, 8.0, reach / 3.0);
+  const long long nn = static_cast<long long>(n);
+#pragma omp parallel for schedule(static)
+  for (long long li = 0; li < nn; ++li) {
+    const std::size_t i = static_cast<std::size_t>(li);
+    if (map.salient[i]) {
+      map.saliency[i] = 1.0f;
+      continue;
+    }
+    if (!isFinitePoint(cloud[i])) continue;
+    const float d2 = grid.nearestSq(cloud[i].getVector3fMap(), reach);
+    if (std::isfinite(d2)) map.saliency[i] = static_cast<float>(std::exp(-d2 * inv2s2));
+  }
+}
 
-SaliencyMap computeSaliency(const Cloud& cloud, const SaliencyParams& params) {
+// `in[rep[i]]` for every input point i, `none` where rep[i] < 0.
+template <typename T>
+std::vector<T> carried(const std::vector<T>& in, const std::vector<int>& rep, T none) {
+  std::vector<T> out(rep.size(), none);
+  for (std::size_t i = 0; i < rep.size(); ++i)
+    if (rep[i] >= 0) out[i] = in[static_cast<std::size_t>(rep[i])];
+  return out;
+}
+
+// Rebuilds each member list `list(l)` (ascending input indices) from the per-point labels.
+void regroup(const std::vector<int>& label, std::size_t count,
+             const std::function<std::vector<int>&(std::size_t)>& list) {
+  for (std::size_t l = 0; l < count; ++l) list(l).clear();
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (label[i] >= 0) list(static_cast<std::size_t>(label[i])).push_back(static_cast<int>(i));
+}
+
+// The map computed on the thinned cloud, carried back to every point of `cloud`: each input point
+// takes the normal, curvature, region, voxel, supervoxel, combined label and salient flag of its
+// cube's representative; member lists are rebuilt over the input points and the value map is
+// recomputed at full density. Region areas, voxel features, supervoxel centres and normals and
+// normals.centroid (which oriented the normals) stay those of the thinned cloud (docs/method.md
+// "Adaptive density").
+SaliencyMap carryBack(SaliencyMap map, const detail::Thinning& t, const Cloud& cloud,
+                      const SaliencyParams& params) {
+  const std::vector<int>& rep = t.representative;
+  map.points = cloud.size();
+  map.finite_points = t.finite_points;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  map.normals.normal = carried(map.normals.normal, rep, Eigen::Vector3f(nan, nan, nan));
+  map.normals.curvature = carried(map.normals.curvature, rep, nan);
+  map.normals.finite_points = t.finite_points;
+  map.normals.with_normal = static_cast<std::size_t>(
+      std::count_if(map.normals.normal.begin(), map.normals.normal.end(),
+                    [](const Eigen::Vector3f& v) { return v.allFinite(); }));
+  map.regions.labels = carried(map.regions.labels, rep, -1);
+  regroup(map.regions.labels, map.regions.regions.size(),
+          [&](std::size_t r) -> std::vector<int>& { return map.regions.regions[r].indices; });
+  map.regions.edge_points = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    map.regions.edge_points += rep[i] >= 0 && map.regions.labels[i] < 0;
+  Supervoxels& sv = map.supervoxels;
+  sv.point_voxel = carried(sv.point_voxel, rep, -1);
+  sv.point_supervoxel = carried(sv.point_supervoxel, rep, -1);
+  regroup(sv.point_voxel, sv.voxels.size(),
+          [&](std::size_t v) -> std::vector<int>& { return sv.voxels[v].points; });
+  regroup(sv.point_supervoxel, sv.supervoxels.size(),
+          [&](std::size_t s) -> std::vector<int>& { return sv.supervoxels[s].points; });
+  map.labels = carried(map.labels, rep, -1);
+  map.salient = carried(map.salient, rep, std::uint8_t{0});
+  fillValues(cloud, params, map);
+  return map;
+}
+
+// The stages of docs/method.md on every point of `cloud` (params checked by the caller).
+SaliencyMap computeAtFullDensity(const Cloud& cloud, const SaliencyParams& params) {
   const auto t_start = Clock::now();
-  checkParams(params);
   SaliencyMap map;
   map.points = cloud.size();
   map.finite_points = detail::checkSurfaceCloud(cloud, "saliency");
@@ -136,29 +221,34 @@ SaliencyMap computeSaliency(const Cloud& cloud, const SaliencyParams& params) {
       if (params.interconnection_k == 0 || nearer < params.interconnection_k) map.salient[i] = 1;
     }
   }
-  std::vector<int> salient_idx;
-  for (std::size_t i = 0; i < n; ++i)
-    if (map.salient[i]) salient_idx.push_back(static_cast<int>(i));
-  map.salient_points = salient_idx.size();
-  map.saliency.assign(n, 0.0f);
-  if (!salient_idx.empty()) {
-    const double inv2s2 = 1.0 / (2.0 * params.sigma * params.sigma);
-    const float reach = static_cast<float>(kSaliencyReach * params.sigma);
-    // Cells of at least reach / 3: a point far from every salient point looks at 7^3 cells.
-    const detail::NeighbourGrid grid(cloud, salient_idx, 8.0, reach / 3.0);
-#pragma omp parallel for schedule(static)
-    for (long long li = 0; li < nn; ++li) {
-      const std::size_t i = static_cast<std::size_t>(li);
-      if (map.salient[i]) {
-        map.saliency[i] = 1.0f;
-        continue;
-      }
-      if (!isFinitePoint(cloud[i])) continue;
-      const float d2 = grid.nearestSq(cloud[i].getVector3fMap(), reach);
-      if (std::isfinite(d2)) map.saliency[i] = static_cast<float>(std::exp(-d2 * inv2s2));
-    }
-  }
+  fillValues(cloud, params, map);
   map.timings.saliency = msSince(t);
+  map.computed_points = map.finite_points;
+  map.timings.total = msSince(t_start);
+  return map;
+}
+
+}  // namespace
+
+SaliencyMap computeSaliency(const Cloud& cloud, const SaliencyParams& params) {
+  const auto t_start = Clock::now();
+  checkParams(params);
+  if (!(params.thinning > 0.0)) return computeAtFullDensity(cloud, params);
+  detail::checkSurfaceCloud(cloud, "saliency");  // the input's own faults, named as such
+  auto t = Clock::now();
+  const detail::Thinning thin = detail::thinToCubes(cloud, params.thinning);
+  const double thinning_ms = msSince(t);
+  SaliencyMap map;
+  // A cloud that thins to fewer than 3 points (all of it in one or two cubes) stays whole.
+  if (thin.reduced && thin.cloud.size() >= 3) {
+    map = computeAtFullDensity(thin.cloud, params);
+    t = Clock::now();
+    map = carryBack(std::move(map), thin, cloud, params);
+    map.timings.carry_back = msSince(t);
+  } else {
+    map = computeAtFullDensity(cloud, params);
+  }
+  map.timings.thinning = thinning_ms;
   map.timings.total = msSince(t_start);
   return map;
 }

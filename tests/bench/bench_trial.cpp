@@ -1,5 +1,5 @@
-// One trial from capture to "ready for the subject" (docs/method.md "Budgets": <= 0.5 s on a 640 x 480
-// scene), stage by stage, on the bundled real scenes and on the simulated robot, and the whole
+// One trial from capture to "ready for the subject" (docs/method.md "Budgets": <= 0.5 s on a 640 x
+// 480 scene), stage by stage, on the bundled real scenes and on the simulated robot, and the whole
 // chain's cost at 10k / 40k / 160k object points. Each run reports its stage times as counters;
 // BENCHMARKS.md puts them beside the budgets.
 #include <chrono>
@@ -30,6 +30,8 @@ double msSince(Clock::time_point t) {
 struct ChainTimes {
   double saliency = 0, pool = 0, selection = 0;
   std::size_t pool_size = 0, n_a = 0;
+  std::size_t computed_points =
+      0;  // the points saliency ran on (docs/method.md "Adaptive density")
 };
 
 ChainTimes methodChain(const Cloud& object, const PoolParams& pool_params,
@@ -39,6 +41,7 @@ ChainTimes methodChain(const Cloud& object, const PoolParams& pool_params,
   const SaliencyMap map = computeSaliency(object);
   const auto poses = tactilePoses(object, map);
   t.saliency = msSince(t0);
+  t.computed_points = map.computed_points;
   t0 = Clock::now();
   const GraspPool pool = generateGraspPool(object, robotiqHandE(), pool_params, reach);
   t.pool = msSince(t0);
@@ -75,7 +78,8 @@ void BM_TrialRealScene(benchmark::State& state, const std::string& file) {
   state.counters["pool"] = static_cast<double>(c.pool_size);
   state.counters["n_a"] = static_cast<double>(c.n_a);
 }
-BENCHMARK_CAPTURE(BM_TrialRealScene, pcl_mug, std::string("pcl/table_scene_mug_stereo_textured.pcd"))
+BENCHMARK_CAPTURE(BM_TrialRealScene, pcl_mug,
+                  std::string("pcl/table_scene_mug_stereo_textured.pcd"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrialRealScene, mosd_test0, std::string("mosd/test0.pcd"))
     ->Unit(benchmark::kMillisecond);
@@ -123,6 +127,10 @@ void BM_TrialSimRobot(benchmark::State& state) {
   state.counters["pool_ms"] = pool_ms;
   state.counters["saliency_selection_ms"] = select_ms;
   state.counters["object_points"] = static_cast<double>(points);
+  // Whether adaptive density thinned the simulated capture (outside the timed loop).
+  const study::CaptureResult cap = backend.capture(req);
+  state.counters["computed_points"] =
+      static_cast<double>(computeSaliency(*cap.cloud).computed_points);
   state.counters["pool"] = static_cast<double>(pool_size);
   state.counters["n_a"] = static_cast<double>(n_a);
 }
@@ -150,6 +158,7 @@ void BM_ChainScaling(benchmark::State& state) {
     benchmark::DoNotOptimize(c.n_a);
   }
   state.counters["points"] = static_cast<double>(object.size());
+  state.counters["computed_points"] = static_cast<double>(c.computed_points);
   state.counters["saliency_ms"] = c.saliency;
   state.counters["pool_ms"] = c.pool;
   state.counters["selection_ms"] = c.selection;

@@ -183,7 +183,8 @@ TEST(MethodParamsDescription, SaliencySummaryKeepsItsKeys) {
                                       "interconnection_radius_m",
                                       "interconnection_k",
                                       "supervoxel_interconnections",
-                                      "sigma_m"};
+                                      "sigma_m",
+                                      "thinning_m"};
   EXPECT_EQ(keys, want);
   EXPECT_EQ(j.at("normal_k"), 42);
   EXPECT_TRUE(j.at("supervoxel_interconnections").is_boolean());

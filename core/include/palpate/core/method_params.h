@@ -111,6 +111,9 @@ void serialize(MethodParams& p, Archive& a) {
   a(ParamSpec{"saliency", "sigma_m", "m", 1e-6, 1, "III-B saliency value",
               "Width of the saliency value around salient points", nullptr, nullptr, false},
     s.sigma);
+  a(ParamSpec{"saliency", "thinning_m", "m", 0, 0.01, "adaptive density (V_res / 4)",
+              "The stages run on one point per cube of this size; every point takes its "
+              "cube's results (0 = every point)", "--thinning"}, s.thinning);
 
   TactilePoseParams& t = p.poses;  // `up` is the base frame's Z, not a setting
   a(ParamSpec{"poses", "min_radius_m", "m", 1e-4, 1, "III-C selection (match radius)",

@@ -32,6 +32,14 @@ struct SaliencyParams {
   // supervoxels still give the combined labels and the tactile poses.
   bool supervoxel_interconnections = false;
   double sigma = 0.005;  // saliency value exp(-d^2 / (2 sigma^2)), d to the nearest salient (m)
+  // Adaptive density (docs/method.md "Adaptive density"): the stages run on one point per cube
+  // of this size (m, [0, 0.01]; the member nearest the cube's centroid) and every input point
+  // takes its cube's results, so a cloud denser than the method needs costs about what its
+  // thinning costs. V_res / 4 = 1.25 mm: the k = 50 nearest points then span about V_res
+  // (radius ~ spacing sqrt(50 / pi)), as on the Kinect-density clouds the paper's values come
+  // from. Only an oversampled cloud is thinned (at least 4 points per occupied cube on average,
+  // i.e. spacing about half the cube or finer); any other runs unchanged. 0 = every point.
+  double thinning = 0.00125;
 };
 
 // Points farther than this many sigma from every salient point get the value 0 (exactly: the
@@ -40,7 +48,7 @@ constexpr double kSaliencyReach = 4.0;
 
 struct SaliencyTimings {  // wall time per stage (ms)
   double neighbours = 0, normals = 0, regions = 0, areas = 0, voxels = 0, fpfh = 0, supervoxels = 0,
-         saliency = 0, total = 0;
+         saliency = 0, thinning = 0, carry_back = 0, total = 0;
 };
 
 // Everything the GUI inspector, the selection and the study need; every per-point vector is
@@ -48,10 +56,13 @@ struct SaliencyTimings {  // wall time per stage (ms)
 struct SaliencyMap {
   std::size_t points = 0;         // input size
   std::size_t finite_points = 0;  // points with finite coordinates
-  Normals normals;                // per-point normal (away from normals.centroid) and curvature
-  SmoothRegions regions;          // per-point region label, regions with area and large flag
-  Supervoxels supervoxels;        // in the large regions; Voxel/Supervoxel::region is the
-                                  // smooth-region index
+  // Points the stages ran on: finite_points, or fewer when the cloud was thinned
+  // (SaliencyParams::thinning).
+  std::size_t computed_points = 0;
+  Normals normals;          // per-point normal (away from normals.centroid) and curvature
+  SmoothRegions regions;    // per-point region label, regions with area and large flag
+  Supervoxels supervoxels;  // in the large regions; Voxel/Supervoxel::region is the
+                            // smooth-region index
   // Per point: the combined label (docs/method.md): a small region r -> r; a supervoxel s ->
   // regions.regions.size() + s; an edge point or non-finite point -> -1.
   std::vector<int> labels;
