@@ -1,5 +1,6 @@
 #include "palpate/hardware/kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -119,6 +120,21 @@ Pose Gen3Kinematics::baseFromTcp(const JointVector& q) const {
   return toPose(f);
 }
 
+std::vector<Pose> Gen3Kinematics::baseFromTcp(const std::vector<JointVector>& qs) const {
+  KDL::ChainFkSolverPos_recursive fk(impl_->chain);
+  KDL::JntArray jq(kGen3Joints);
+  KDL::Frame f;
+  std::vector<Pose> out;
+  out.reserve(qs.size());
+  for (const JointVector& q : qs) {
+    if (!q.allFinite()) throw Error("Gen3Kinematics: joint vector has non-finite entries");
+    for (int i = 0; i < kGen3Joints; ++i) jq(i) = q[i];
+    fk.JntToCart(jq, f);
+    out.push_back(toPose(f));
+  }
+  return out;
+}
+
 Pose Gen3Kinematics::worldFromTcp(const JointVector& q) const {
   return params_.world_from_base * baseFromTcp(q);
 }
@@ -133,9 +149,20 @@ bool Gen3Kinematics::withinLimits(const JointVector& q) const {
 
 std::optional<JointVector> Gen3Kinematics::inverse(const Pose& target, const JointVector& seed,
                                                    const IkParams& ik) const {
+  return inverse(target, std::vector<JointVector>{seed}, seed, ik);
+}
+
+std::optional<JointVector> Gen3Kinematics::inverse(const Pose& target,
+                                                   const std::vector<JointVector>& first_seeds,
+                                                   const JointVector& wrap_near,
+                                                   const IkParams& ik) const {
   if (!target.matrix().allFinite())
     throw Error("Gen3Kinematics::inverse: the target pose is not finite");
-  if (!seed.allFinite()) throw Error("Gen3Kinematics::inverse: the seed has non-finite entries");
+  if (!wrap_near.allFinite())
+    throw Error("Gen3Kinematics::inverse: the seed has non-finite entries");
+  for (const JointVector& s : first_seeds) {
+    if (!s.allFinite()) throw Error("Gen3Kinematics::inverse: the seed has non-finite entries");
+  }
   if (ik.random_seeds < 0 || ik.max_iterations <= 0 || !(ik.position_tolerance > 0) ||
       !(ik.orientation_tolerance > 0)) {
     throw Error("IkParams: random_seeds >= 0, max_iterations > 0 and positive tolerances needed");
@@ -147,7 +174,8 @@ std::optional<JointVector> Gen3Kinematics::inverse(const Pose& target, const Joi
   KDL::ChainIkSolverPos_LMA solver(impl_->chain, weights, 1e-9, ik.max_iterations, 1e-15);
   const KDL::Frame goal = toFrame(target);
 
-  std::vector<JointVector> seeds = {seed, home()};
+  std::vector<JointVector> seeds = first_seeds;
+  seeds.push_back(home());
   std::mt19937_64 rng(ik.seed);
   for (int k = 0; k < ik.random_seeds; ++k) {
     JointVector s;
@@ -159,16 +187,19 @@ std::optional<JointVector> Gen3Kinematics::inverse(const Pose& target, const Joi
     seeds.push_back(s);
   }
   KDL::JntArray in(kGen3Joints), out(kGen3Joints);
-  for (const JointVector& s : seeds) {
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    const JointVector& s = seeds[k];
+    // LMA is deterministic: a seed tried before gives the same failure again.
+    if (std::find(seeds.begin(), seeds.begin() + k, s) != seeds.begin() + k) continue;
     for (int i = 0; i < kGen3Joints; ++i) in(i) = s[i];
     solver.CartToJnt(in, goal, out);  // the result is checked below whatever the return code
     JointVector q;
     for (int i = 0; i < kGen3Joints; ++i) {
       const double v = out(i);
-      // Same physical configuration, nearest turn: continuous joints near the caller's seed,
-      // limited joints in (-pi, pi] where their limits live.
+      // Same physical configuration, nearest turn: continuous joints near `wrap_near`, limited
+      // joints in (-pi, pi] where their limits live.
       q[i] = isContinuous(params_.lower[i], params_.upper[i])
-                 ? seed[i] + std::remainder(v - seed[i], 2 * M_PI)
+                 ? wrap_near[i] + std::remainder(v - wrap_near[i], 2 * M_PI)
                  : std::remainder(v, 2 * M_PI);
     }
     if (!q.allFinite() || !withinLimits(q)) continue;
@@ -181,17 +212,30 @@ std::optional<JointVector> Gen3Kinematics::inverse(const Pose& target, const Joi
   return std::nullopt;
 }
 
-GraspReach Gen3Kinematics::reach(const Grasp& grasp, const ReachParams& params) const {
+double Gen3Kinematics::reachBound() const { return impl_->reach; }
+
+Pose preGraspPose(const Pose& grasp, double distance) {
+  Pose pre = grasp;
+  pre.translation() -= distance * grasp.linear().col(0);
+  return pre;
+}
+
+GraspReach Gen3Kinematics::reach(const Grasp& grasp, const ReachParams& params,
+                                 const ReachWarmStart& warm) const {
   if (!(params.pre_grasp_distance >= 0) || !std::isfinite(params.pre_grasp_distance)) {
     throw Error("ReachParams.pre_grasp_distance must be a finite distance >= 0 m");
   }
   GraspReach r;
   const Pose base_from_grasp = baseFromWorld() * grasp.frame;
-  Pose base_from_pre = base_from_grasp;
-  base_from_pre.translation() -= params.pre_grasp_distance * base_from_grasp.linear().col(0);
-  const auto pre = inverse(base_from_pre, home(), params.ik);
+  const Pose base_from_pre = preGraspPose(base_from_grasp, params.pre_grasp_distance);
+  std::vector<JointVector> seeds;
+  if (warm.pre_grasp) seeds.push_back(*warm.pre_grasp);
+  seeds.push_back(home());
+  const auto pre = inverse(base_from_pre, seeds, home(), params.ik);
   if (!pre) return r;
-  const auto at = inverse(base_from_grasp, *pre, params.ik);
+  seeds = {*pre};
+  if (warm.grasp) seeds.push_back(*warm.grasp);
+  const auto at = inverse(base_from_grasp, seeds, *pre, params.ik);
   if (!at) return r;
   r.reachable = true;
   r.pre_grasp = *pre;

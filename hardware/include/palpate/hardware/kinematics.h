@@ -17,8 +17,8 @@ constexpr int kGen3Joints = 7;
 using JointVector = Eigen::Matrix<double, kGen3Joints, 1>;
 
 // Flange -> TCP for the Robotiq Hand-E with the tactile pads. The TCP is the grasp frame of
-// docs/method.md ("Grasp frame"): origin midway between the pad centres, x = approach (the flange's z),
-// y = closing direction (the flange's y), z = hand axis (x cross y = the flange's -x).
+// docs/method.md ("Grasp frame"): origin midway between the pad centres, x = approach (the flange's
+// z), y = closing direction (the flange's y), z = hand axis (x cross y = the flange's -x).
 // `pad_centre_depth` is the distance from the flange face to the pad centres along the flange z
 // (m). 0.135 m is an estimate for the Hand-E on Kinova's coupling: about 0.16 m from the flange to
 // the fingertips minus half the 55 mm pad; measure it on the rig and pass the measured value.
@@ -57,6 +57,14 @@ struct ReachParams {
   IkParams ik;
 };
 
+// Joint solutions tried before the usual seeds, e.g. a reachability map's stored ones
+// (reachability_map.h). They only move where the search starts: every answer is still checked by
+// FK against the tolerances and the limits.
+struct ReachWarmStart {
+  std::optional<JointVector> pre_grasp;  // tried before home for the pre-grasp
+  std::optional<JointVector> grasp;      // tried after the pre-grasp solution for the grasp
+};
+
 struct GraspReach {
   bool reachable = false;
   JointVector pre_grasp = JointVector::Zero();
@@ -79,17 +87,30 @@ class Gen3Kinematics {
   Pose baseFromFlange(const JointVector& q) const;
   Pose baseFromTcp(const JointVector& q) const;
   Pose worldFromTcp(const JointVector& q) const;
+  // baseFromTcp of many configurations with one solver (the reachability map's build).
+  std::vector<Pose> baseFromTcp(const std::vector<JointVector>& qs) const;
 
   // A joint solution reaching base_from_tcp within the tolerances and limits, tried from `seed`,
   // then home, then seeded random restarts; continuous joints are wrapped to the nearest turn of
   // the seed. std::nullopt when none is found (outside the workspace or the limits).
   std::optional<JointVector> inverse(const Pose& base_from_tcp, const JointVector& seed,
                                      const IkParams& params = {}) const;
+  // The same search with `seeds` tried in their order before home and the restarts (a seed equal
+  // to one tried before is skipped: the solver is deterministic); continuous joints wrap to the
+  // nearest turn of `wrap_near`.
+  std::optional<JointVector> inverse(const Pose& base_from_tcp,
+                                     const std::vector<JointVector>& seeds,
+                                     const JointVector& wrap_near, const IkParams& params) const;
 
-  // The grasp is in the world frame (Grasp::frame is world_from_grasp = world_from_tcp).
-  GraspReach reach(const Grasp& grasp, const ReachParams& params = {}) const;
+  // The grasp is in the world frame (Grasp::frame is world_from_grasp = world_from_tcp). The
+  // pre-grasp is solved from `warm.pre_grasp` (if any), then home; the grasp from the pre-grasp
+  // solution, then `warm.grasp` (if any), then home.
+  GraspReach reach(const Grasp& grasp, const ReachParams& params = {},
+                   const ReachWarmStart& warm = {}) const;
 
   bool withinLimits(const JointVector& q) const;
+  // Upper bound of |TCP - base| over all joint positions (m): the sum of the chain's offsets.
+  double reachBound() const;
   const Gen3Params& params() const { return params_; }
   Pose baseFromWorld() const { return params_.world_from_base.inverse(); }
 
@@ -102,6 +123,9 @@ class Gen3Kinematics {
 // The predicate generateGraspPool takes for optional reachability (docs/method.md "Grasp pool").
 std::function<bool(const Grasp&)> reachabilityPredicate(
     std::shared_ptr<const Gen3Kinematics> kinematics, const ReachParams& params = {});
+
+// The pre-grasp of a grasp pose: backed off `distance` m along -approach (the pose's x axis).
+Pose preGraspPose(const Pose& grasp, double distance);
 
 // Position (m) and rotation angle (rad) between two poses.
 double positionError(const Pose& a, const Pose& b);
