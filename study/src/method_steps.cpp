@@ -8,6 +8,7 @@
 #include "palpate/core/pipeline.h"
 #include "palpate/core/trial_metrics.h"
 #include "palpate/hardware/kinematics.h"
+#include "palpate/hardware/reachability_map.h"
 
 namespace palpate::study {
 
@@ -16,38 +17,54 @@ using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
+hw::ReachParams methodReachParams(double pre_grasp_distance) {
+  hw::ReachParams rp;
+  rp.pre_grasp_distance = pre_grasp_distance;
+  // Two random restarts after the caller's seed and home, 50 Levenberg-Marquardt iterations
+  // each: an unreachable pose costs every restart, a reachable one converges in far fewer.
+  // Measured on the mug (tests/bench/bench_trial): 305 reachable with 50 or 100 iterations;
+  // 12 restarts find 302 where 2 find 297 of 573 candidates, at 3.5x the time. Solutions are
+  // still checked by FK against the tolerances, so nothing unreachable is accepted. 2026-12-20,
+  // today's capture: 306 of 550 candidates reachable; the reachability map sends 386 to IK and
+  // its warm start finds 1 more (BM_PoolReachability).
+  rp.ik.random_seeds = 2;
+  rp.ik.max_iterations = 50;
+  return rp;
+}
+
 GraspPool methodPool(const CaptureResult& capture, const MethodParams& method_params,
                      const HandGeometry& hand, double pre_grasp_distance, std::uint64_t seed) {
-  if (!capture.cloud) throw InternalError("methodPool: a capture without a cloud");
-  PoolParams pp = method_params.pool;
-  pp.seed = seed;
   ReachabilityFn reach;
   if (method_params.reachability) {
     hw::Gen3Params kin;  // the base frame is the world frame of the simulator
     auto kinematics = std::make_shared<const hw::Gen3Kinematics>(kin);
-    hw::ReachParams rp;
-    rp.pre_grasp_distance = pre_grasp_distance;
-    // Two random restarts after home and the caller's seed, 50 Levenberg-Marquardt iterations
-    // each: an unreachable pose costs every restart, a reachable one converges in far fewer.
-    // Measured on the mug (tests/bench/bench_trial): 305 reachable with 50 or 100 iterations;
-    // 12 restarts find 302 where 2 find 297 of 573 candidates, at 3.5x the time. Solutions are
-    // still checked by FK against the tolerances, so nothing unreachable is accepted.
-    rp.ik.random_seeds = 2;
-    rp.ik.max_iterations = 50;
-    auto predicate = hw::reachabilityPredicate(kinematics, rp);
+    const hw::ReachParams rp = methodReachParams(pre_grasp_distance);
+    // The reachability map rejects what the arm cannot reach without IK and warm-starts the rest
+    // (docs/method.md "Grasp pool"); built once per process, read from the cache folder after the
+    // first process.
+    auto map = hw::sharedReachabilityMap(*kinematics, hw::ReachabilityMapParams{},
+                                         hw::defaultReachabilityCacheDir());
+    auto predicate = hw::reachabilityPredicate(kinematics, map, rp);
     reach = reachabilityFromPredicate([predicate](const Pose& base_from_grasp) {
       Grasp g;
       g.frame = base_from_grasp;
       return predicate(g);
     });
   }
+  return methodPoolWith(capture, method_params, hand, seed, reach);
+}
+
+GraspPool methodPoolWith(const CaptureResult& capture, const MethodParams& method_params,
+                         const HandGeometry& hand, std::uint64_t seed,
+                         const ReachabilityFn& reachability) {
+  if (!capture.cloud) throw InternalError("methodPool: a capture without a cloud");
   PipelineOptions run;
   run.saliency = false;
   run.selection = false;
   run.hand = hand;
-  run.reachability = reach;
+  run.reachability = reachability;
   MethodParams method = method_params;
-  method.pool = pp;
+  method.pool.seed = seed;
   return *runTactilePipeline(capture.cloud, method, run).pool;
 }
 

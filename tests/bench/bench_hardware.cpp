@@ -1,6 +1,8 @@
 // Benchmarks of the hardware layer: the simulated camera's render, Gen3 IK, grasp reachability
 // and one simulated probe.
 
+#include <chrono>
+#include <filesystem>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -8,6 +10,7 @@
 #include "palpate/core/cloud_io.h"
 #include "palpate/hardware/kinematics.h"
 #include "palpate/hardware/probe.h"
+#include "palpate/hardware/reachability_map.h"
 #include "palpate/hardware/sim/sim_camera.h"
 #include "palpate/hardware/sim/sim_rig.h"
 
@@ -67,6 +70,41 @@ void BM_GraspReachTopDown(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(kin.reach(g).reachable);
 }
 BENCHMARK(BM_GraspReachTopDown)->Unit(benchmark::kMicrosecond);
+
+// The reachability map with its default parameters: the build (once per configuration), its file
+// and reading it back (every later process).
+void BM_ReachabilityMapBuild(benchmark::State& state) {
+  const Gen3Kinematics kin;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "palpate_bench_reach_map.bin").string();
+  std::size_t marked = 0, bins = 0;
+  for (auto _ : state) {
+    const ReachabilityMap map = ReachabilityMap::build(kin);
+    marked = map.markedBins();
+    bins = map.bins();
+    map.save(path);
+  }
+  state.counters["bins"] = static_cast<double>(bins);
+  state.counters["marked"] = static_cast<double>(marked);
+  state.counters["file_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto loaded = ReachabilityMap::load(path, ReachabilityMap::key(kin.params(), {}));
+  state.counters["load_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["loaded"] = loaded.has_value();
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_ReachabilityMapBuild)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_GraspReachTopDownWithMap(benchmark::State& state) {
+  const Gen3Kinematics kin(SimRigParams::defaultKinematics());
+  const auto map = sharedReachabilityMap(kin, {}, defaultReachabilityCacheDir());
+  Grasp g;
+  g.frame = graspFrame(Eigen::Vector3d(0.05, 0.02, 0.06), -Eigen::Vector3d::UnitZ(),
+                       Eigen::Vector3d::UnitX());
+  for (auto _ : state) benchmark::DoNotOptimize(reachWithMap(kin, *map, g).reachable);
+}
+BENCHMARK(BM_GraspReachTopDownWithMap)->Unit(benchmark::kMicrosecond);
 
 Mesh box() {
   Mesh m;

@@ -1,7 +1,8 @@
-// One trial from capture to "ready for the subject" (docs/method.md "Budgets": <= 0.5 s on a 640 x 480
-// scene), stage by stage, on the bundled real scenes and on the simulated robot, and the whole
+// One trial from capture to "ready for the subject" (docs/method.md "Budgets": <= 0.5 s on a 640 x
+// 480 scene), stage by stage, on the bundled real scenes and on the simulated robot, and the whole
 // chain's cost at 10k / 40k / 160k object points. Each run reports its stage times as counters;
 // BENCHMARKS.md puts them beside the budgets.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -14,6 +15,9 @@
 #include "palpate/core/scene.h"
 #include "palpate/core/selection.h"
 #include "palpate/core/tactile_poses.h"
+#include "palpate/hardware/kinematics.h"
+#include "palpate/hardware/reachability_map.h"
+#include "palpate/study/method_steps.h"
 #include "palpate/study/sim/sim_backend.h"
 #include "palpate/study/study_definition.h"
 
@@ -75,13 +79,15 @@ void BM_TrialRealScene(benchmark::State& state, const std::string& file) {
   state.counters["pool"] = static_cast<double>(c.pool_size);
   state.counters["n_a"] = static_cast<double>(c.n_a);
 }
-BENCHMARK_CAPTURE(BM_TrialRealScene, pcl_mug, std::string("pcl/table_scene_mug_stereo_textured.pcd"))
+BENCHMARK_CAPTURE(BM_TrialRealScene, pcl_mug,
+                  std::string("pcl/table_scene_mug_stereo_textured.pcd"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrialRealScene, mosd_test0, std::string("mosd/test0.pcd"))
     ->Unit(benchmark::kMillisecond);
 
 // The simulated robot's trial as the study runs it: ray-cast capture + scene, pool with Gen3
-// reachability (IK on every surviving candidate), saliency + selection.
+// reachability (the reachability map, then IK on the candidates it lets through), saliency +
+// selection.
 study::StudyDefinition mugStudy() {
   study::StudyDefinition def;
   def.title = "bench";
@@ -103,6 +109,15 @@ void BM_TrialSimRobot(benchmark::State& state) {
   req.object = &def.objects[0];
   req.base_from_object = study::objectPose(def, 0, 0);
   req.seed = 3;
+  if (params.method.reachability) {
+    // The reachability map is built once per process (read from the cache folder after the
+    // first process): obtained here, as the study's first trial does, so that the timed trials
+    // are the ones after it. map_load_ms says what that first trial paid on top.
+    const auto t0 = Clock::now();
+    const hw::Gen3Kinematics kin;
+    hw::sharedReachabilityMap(kin, hw::ReachabilityMapParams{}, hw::defaultReachabilityCacheDir());
+    state.counters["map_load_ms"] = msSince(t0);
+  }
   double capture_ms = 0, pool_ms = 0, select_ms = 0;
   std::size_t pool_size = 0, n_a = 0, points = 0;
   for (auto _ : state) {
@@ -127,6 +142,56 @@ void BM_TrialSimRobot(benchmark::State& state) {
   state.counters["n_a"] = static_cast<double>(n_a);
 }
 BENCHMARK(BM_TrialSimRobot)->ArgName("reachability")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The pool stage of BM_TrialSimRobot/reachability:1 alone, on the same capture: exact IK on every
+// candidate (map:0, the predicate before the reachability map) against the map in front of it
+// (map:1, what methodPool runs). candidates = the reachability calls, passed = those the map
+// sent to IK.
+void BM_PoolReachability(benchmark::State& state) {
+  const study::StudyDefinition def = mugStudy();
+  const auto params = study::simBackendParams(def);
+  study::SimTrialBackend backend(def, params);
+  study::CaptureRequest req;
+  req.object = &def.objects[0];
+  req.base_from_object = study::objectPose(def, 0, 0);
+  req.seed = 3;
+  const study::CaptureResult cap = backend.capture(req);
+  auto kin = std::make_shared<const hw::Gen3Kinematics>();
+  const hw::ReachParams rp = study::methodReachParams(params.probe.pre_grasp_distance);
+  const auto map = hw::sharedReachabilityMap(*kin, hw::ReachabilityMapParams{},
+                                             hw::defaultReachabilityCacheDir());
+  const bool with_map = state.range(0) != 0;
+  std::atomic<std::size_t> calls{0}, passed{0};
+  const ReachabilityFn reach = [&](const Pose& base_from_grasp) {
+    Grasp g;
+    g.frame = base_from_grasp;
+    ++calls;
+    Reachability r;
+    if (with_map) {
+      passed +=
+          map->mayReach(g.frame) && map->mayReach(hw::preGraspPose(g.frame, rp.pre_grasp_distance));
+      r.reachable = hw::reachWithMap(*kin, *map, g, rp).reachable;
+    } else {
+      r.reachable = kin->reach(g, rp).reachable;
+    }
+    return r;
+  };
+  std::size_t pool_size = 0;
+  for (auto _ : state) {
+    calls = 0;
+    passed = 0;
+    pool_size = study::methodPoolWith(cap, params.method, params.hand, 5, reach).grasps.size();
+  }
+  state.counters["candidates"] = static_cast<double>(calls.load());
+  state.counters["passed"] = static_cast<double>(with_map ? passed.load() : calls.load());
+  state.counters["pool"] = static_cast<double>(pool_size);
+}
+BENCHMARK(BM_PoolReachability)
+    ->ArgName("map")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The chain on the mug model sampled at n points (one side culled away, as a camera sees it).
 void BM_ChainScaling(benchmark::State& state) {

@@ -11,14 +11,24 @@
 
 #include "palpate/core/hand_geometry.h"
 #include "palpate/core/method_params.h"
+#include "palpate/hardware/kinematics.h"
 #include "palpate/study/trial_backend.h"
 
 namespace palpate::study {
+
+// The IK parameters of the pool's reachability: the pre-grasp `pre_grasp_distance` m back, two
+// random restarts, 50 iterations each (the measurements are in method_steps.cpp).
+hw::ReachParams methodReachParams(double pre_grasp_distance);
 
 // The grasp pool on capture.cloud (base frame) with `seed`; with method.reachability, only grasps
 // the Gen3 reaches (and its pre-grasp, `pre_grasp_distance` m back along the approach).
 GraspPool methodPool(const CaptureResult& capture, const MethodParams& method,
                      const HandGeometry& hand, double pre_grasp_distance, std::uint64_t seed);
+// The same pool with a reachability hook of the caller's (empty = everything reachable), e.g. to
+// compare the map against exact IK alone on the same candidates (tests, benchmarks).
+GraspPool methodPoolWith(const CaptureResult& capture, const MethodParams& method,
+                         const HandGeometry& hand, std::uint64_t seed,
+                         const ReachabilityFn& reachability);
 
 // Saliency -> tactile poses -> selection on `pool`; the details are deterministic (no timings).
 AlgorithmSelection methodSelection(const CaptureResult& capture, const GraspPool& pool,
