@@ -501,6 +501,7 @@ std::shared_ptr<const ReachabilityMap> sharedReachabilityMap(const Gen3Kinematic
 }
 
 std::string defaultReachabilityCacheDir() {
+  if (const char* p = std::getenv("PALPATE_CACHE_DIR"); p && *p) return p;
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) {
     return (std::filesystem::path(x) / "palpate").string();
   }

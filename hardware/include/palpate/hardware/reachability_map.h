@@ -102,7 +102,8 @@ std::shared_ptr<const ReachabilityMap> sharedReachabilityMap(const Gen3Kinematic
                                                              const ReachabilityMapParams& params,
                                                              const std::string& cache_dir);
 
-// $XDG_CACHE_HOME/palpate, else $HOME/.cache/palpate, else "" (no file cache).
+// $PALPATE_CACHE_DIR, else $XDG_CACHE_HOME/palpate, else $HOME/.cache/palpate, else "" (no file
+// cache).
 std::string defaultReachabilityCacheDir();
 
 // Gen3Kinematics::reach behind the map: unreachable without IK when the map rules out the grasp
