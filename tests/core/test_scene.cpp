@@ -8,6 +8,13 @@
 #include <set>
 
 #include <gtest/gtest.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
@@ -49,8 +56,8 @@ TEST(PrepareScene, SyntheticTabletopInRandomCameraPosesGivesThreeObjectsAtKnownP
 
     // Z of the base frame is the table normal: compare it with the world's Z.
     const Pose world_from_base = world_from_camera * scene.base_from_camera.inverse();
-    const double tilt = std::acos(std::min(
-        1.0, world_from_base.linear().col(2).dot(Eigen::Vector3d::UnitZ())));
+    const double tilt =
+        std::acos(std::min(1.0, world_from_base.linear().col(2).dot(Eigen::Vector3d::UnitZ())));
     EXPECT_LT(tilt * 180.0 / M_PI, 1.0);
     // The table is z = 0 in the base frame.
     EXPECT_NEAR(world_from_base.translation().z(), 0.0, 0.002);
@@ -62,8 +69,8 @@ TEST(PrepareScene, SyntheticTabletopInRandomCameraPosesGivesThreeObjectsAtKnownP
       const Eigen::Vector3d expected =
           truth.objects[match[k] - 1].centroid_above(params.min_height);
       const Eigen::Vector3d found = world_from_base * scene.objects[k].centroid;
-      EXPECT_LT((found - expected).norm(), 0.005) << "object " << k << " at " << found.transpose()
-                                                  << ", expected " << expected.transpose();
+      EXPECT_LT((found - expected).norm(), 0.005)
+          << "object " << k << " at " << found.transpose() << ", expected " << expected.transpose();
     }
     EXPECT_EQ(scene.object_of_interest, 0);
     // The largest cluster is the tall box (object 1).
@@ -131,7 +138,8 @@ TEST(PrepareScene, DeterministicForTheSameInput) {
   const Scene a = prepareScene(cloud), b = prepareScene(cloud);
   ASSERT_EQ(a.objects.size(), b.objects.size());
   EXPECT_TRUE(a.base_from_camera.isApprox(b.base_from_camera, 0.0));
-  for (std::size_t k = 0; k < a.objects.size(); ++k) EXPECT_EQ(a.objects[k].indices, b.objects[k].indices);
+  for (std::size_t k = 0; k < a.objects.size(); ++k)
+    EXPECT_EQ(a.objects[k].indices, b.objects[k].indices);
 }
 
 TEST(PrepareScene, BadInputGivesClearErrors) {
@@ -192,7 +200,9 @@ TEST(LoadPose, ReadsTextAndJsonAndRejectsNonRigid) {
 
 struct Score {
   double precision = 0, recall = 0;
-  double f1() const { return precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0; }
+  double f1() const {
+    return precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0;
+  }
 };
 
 // mOSD: labels 20, 21, ... are parts of object 2; merge by the tens digit. A found object matches
@@ -209,8 +219,7 @@ Score scoreAgainstLabels(const Scene& scene, const std::vector<std::uint32_t>& l
     for (const auto& [id, members] : truth) {
       std::size_t inter = 0;
       for (int i : obj.indices) inter += members.count(i);
-      const double iou =
-          static_cast<double>(inter) / (obj.indices.size() + members.size() - inter);
+      const double iou = static_cast<double>(inter) / (obj.indices.size() + members.size() - inter);
       if (iou >= 0.5) {
         ++pred_matched;
         matched_truth.insert(id);
@@ -225,27 +234,93 @@ Score scoreAgainstLabels(const Scene& scene, const std::vector<std::uint32_t>& l
   }
   if (gt_count) *gt_count = gt_big;
   Score s;
-  s.precision = scene.objects.empty() ? 0 : static_cast<double>(pred_matched) / scene.objects.size();
+  s.precision =
+      scene.objects.empty() ? 0 : static_cast<double>(pred_matched) / scene.objects.size();
   s.recall = gt_big == 0 ? 0 : static_cast<double>(gt_found) / gt_big;
   return s;
 }
 
-class MosdScene : public ::testing::TestWithParam<const char*> {};
+// The plain PCL pipeline the issue compares with: a RANSAC plane (1 cm) removed from the finite
+// points, the rest clustered by PCL's EuclideanClusterExtraction (1 cm), clusters of 500+ points.
+// Only the objects' indices (into the input cloud) are filled.
+Scene plainPclSegmentation(const Cloud& cloud) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<int> source;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!pcl::isFinite(cloud[i])) continue;
+    pcl::PointXYZ q;
+    q.getVector3fMap() = cloud[i].getVector3fMap();
+    xyz->push_back(q);
+    source.push_back(static_cast<int>(i));
+  }
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setModelType(pcl::SACMODEL_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setDistanceThreshold(0.01);
+  sac.setMaxIterations(1000);
+  sac.setInputCloud(xyz);
+  pcl::PointIndices plane;
+  pcl::ModelCoefficients coefficients;
+  sac.segment(plane, coefficients);
+  std::vector<bool> on_plane(xyz->size(), false);
+  for (int i : plane.indices) on_plane[i] = true;
+  pcl::IndicesPtr rest(new pcl::Indices);
+  for (std::size_t i = 0; i < xyz->size(); ++i) {
+    if (!on_plane[i]) rest->push_back(static_cast<int>(i));
+  }
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(0.01);
+  ec.setMinClusterSize(500);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(xyz);
+  ec.setIndices(rest);
+  std::vector<pcl::PointIndices> clusters;
+  ec.extract(clusters);
+  Scene scene;
+  for (const auto& c : clusters) {
+    SceneObject obj;
+    for (int i : c.indices) obj.indices.push_back(source[i]);
+    scene.objects.push_back(std::move(obj));
+  }
+  return scene;
+}
 
+// The four bundled mOSD scenes and the F1 below which the default pipeline has regressed: what it
+// scored when they were bundled (1.000, 0.800, 0.889, 0.364), rounded down. test31 and test43 hold
+// objects in contact, which Euclidean clustering joins; issue 17's bar (mean >= 0.85, none below
+// 0.6) is not met yet.
+struct MosdCase {
+  const char* file;
+  double floor;
+};
+const MosdCase kMosdScenes[] = {
+    {"test0.pcd", 0.95}, {"test31.pcd", 0.75}, {"test34.pcd", 0.85}, {"test43.pcd", 0.33}};
+
+class MosdScene : public ::testing::TestWithParam<MosdCase> {};
+
+// Scored beside the plain PCL pipeline by the same code (the figures of BENCHMARKS.md).
 TEST_P(MosdScene, ObjectsMatchTheGroundTruthLabels) {
-  const std::string path = std::string(PALPATE_SAMPLES) + "/scenes/mosd/" + GetParam();
-  const LoadedCloud loaded = loadCloud(path);
+  const MosdCase c = GetParam();
+  const LoadedCloud loaded = loadCloud(std::string(PALPATE_SAMPLES) + "/scenes/mosd/" + c.file);
   ASSERT_EQ(loaded.labels.size(), loaded.cloud->size());
   const Scene scene = prepareScene(*loaded.cloud);
   int gt = 0;
   const Score s = scoreAgainstLabels(scene, loaded.labels, 500, &gt);
-  std::printf("[ mOSD     ] %s: %zu found, %d labelled objects of 500+ points, precision %.3f, "
-              "recall %.3f, F1 %.3f\n",
-              GetParam(), scene.objects.size(), gt, s.precision, s.recall, s.f1());
-  EXPECT_GE(s.f1(), 0.8);
+  const Score plain = scoreAgainstLabels(plainPclSegmentation(*loaded.cloud), loaded.labels, 500);
+  std::printf(
+      "[ mOSD     ] %s: %zu found, %d labelled objects of 500+ points, precision %.3f, "
+      "recall %.3f, F1 %.3f; plain PCL pipeline F1 %.3f\n",
+      c.file, scene.objects.size(), gt, s.precision, s.recall, s.f1(), plain.f1());
+  EXPECT_GE(s.f1(), c.floor);
+  EXPECT_GT(plain.f1(), 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Bundled, MosdScene, ::testing::Values("test0.pcd", "test34.pcd"));
+INSTANTIATE_TEST_SUITE_P(Bundled, MosdScene, ::testing::ValuesIn(kMosdScenes),
+                         [](const ::testing::TestParamInfo<MosdCase>& info) {
+                           std::string name = info.param.file;
+                           return name.substr(0, name.find('.'));
+                         });
 
 TEST(RealScenes, PclMugSceneHasExactlyOneMugSizedObject) {
   const auto loaded =
