@@ -4,6 +4,7 @@
 #include "palpate/core/file_formats.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -113,16 +114,14 @@ int intField(const json& j, const std::string& file, const std::string& field) {
 }
 
 // A seed: the decimal digits of an unsigned 64-bit number (JSON numbers lose precision above 2^53).
+// from_chars takes digits only (no sign, space or suffix) and reports a value past 2^64 - 1.
 std::uint64_t seedField(const json& j, const std::string& file, const std::string& field) {
-  const bool digits = j.is_string() && !j.get_ref<const std::string&>().empty() &&
-                      j.get_ref<const std::string&>().size() <= 20 &&
-                      std::all_of(j.get_ref<const std::string&>().begin(),
-                                  j.get_ref<const std::string&>().end(),
-                                  [](char c) { return c >= '0' && c <= '9'; });
-  if (digits) {
-    try {
-      return std::stoull(j.get<std::string>());
-    } catch (const std::out_of_range&) {
+  if (j.is_string()) {
+    const std::string& s = j.get_ref<const std::string&>();
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (!s.empty() && s.size() <= 20 && ec == std::errc() && end == s.data() + s.size()) {
+      return v;
     }
   }
   throw fieldError(file, field, "is " + j.dump() + "; must be the decimal digits of a 64-bit seed");

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "neighbour_grid.h"
@@ -124,11 +125,15 @@ SaliencyMap carryBack(SaliencyMap map, const detail::Thinning& t, const Cloud& c
 }
 
 // The stages of docs/method.md on every point of `cloud` (params checked by the caller).
-SaliencyMap computeAtFullDensity(const Cloud& cloud, const SaliencyParams& params) {
+// `checked_finite`: the finite points of a cloud the caller has already passed through
+// detail::checkSurfaceCloud; otherwise it is checked here.
+SaliencyMap computeAtFullDensity(const Cloud& cloud, const SaliencyParams& params,
+                                 std::optional<std::size_t> checked_finite = std::nullopt) {
   const auto t_start = Clock::now();
   SaliencyMap map;
   map.points = cloud.size();
-  map.finite_points = detail::checkSurfaceCloud(cloud, "saliency");
+  map.finite_points =
+      checked_finite ? *checked_finite : detail::checkSurfaceCloud(cloud, "saliency");
   const std::size_t n = cloud.size();
 
   // One k-nearest table serves normals (k = 50), region growing (its first 30) and the
@@ -234,7 +239,8 @@ SaliencyMap computeSaliency(const Cloud& cloud, const SaliencyParams& params) {
   const auto t_start = Clock::now();
   checkParams(params);
   if (!(params.thinning > 0.0)) return computeAtFullDensity(cloud, params);
-  detail::checkSurfaceCloud(cloud, "saliency");  // the input's own faults, named as such
+  // The input's own faults, named as such, before it is thinned.
+  const std::size_t finite = detail::checkSurfaceCloud(cloud, "saliency");
   auto t = Clock::now();
   const detail::Thinning thin = detail::thinToCubes(cloud, params.thinning);
   const double thinning_ms = msSince(t);
@@ -246,7 +252,7 @@ SaliencyMap computeSaliency(const Cloud& cloud, const SaliencyParams& params) {
     map = carryBack(std::move(map), thin, cloud, params);
     map.timings.carry_back = msSince(t);
   } else {
-    map = computeAtFullDensity(cloud, params);
+    map = computeAtFullDensity(cloud, params, finite);
   }
   map.timings.thinning = thinning_ms;
   map.timings.total = msSince(t_start);

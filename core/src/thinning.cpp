@@ -6,18 +6,12 @@
 #include <limits>
 #include <utility>
 
+#include <pcl/common/point_tests.h>
+
 #include "palpate/core/error.h"
 #include "voxel_key.h"
 
 namespace palpate::detail {
-
-namespace {
-
-bool isFinitePoint(const PointT& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-}
-
-}  // namespace
 
 Thinning thinToCubes(const Cloud& cloud, double cube) {
   PALPATE_CHECK(cube > 0 && std::isfinite(cube), "thinToCubes: cube " << cube << " m");
@@ -27,7 +21,7 @@ Thinning thinToCubes(const Cloud& cloud, double cube) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (const PointT& p : cloud) {
-    if (!isFinitePoint(p)) continue;
+    if (!pcl::isXYZFinite(p)) continue;
     ++t.finite_points;
     const Eigen::Vector3d q = p.getVector3fMap().cast<double>();
     lo = lo.cwiseMin(q);
@@ -50,7 +44,7 @@ Thinning thinToCubes(const Cloud& cloud, double cube) {
   keyed.reserve(t.finite_points);
   for (std::size_t i = 0; i < n; ++i) {
     const PointT& p = cloud[i];
-    if (!isFinitePoint(p)) continue;
+    if (!pcl::isXYZFinite(p)) continue;
     const Eigen::Vector3d c = (p.getVector3fMap().cast<double>() - lo) / cube;
     keyed.emplace_back(packVoxelKey(static_cast<std::int64_t>(std::floor(c.x())),
                                     static_cast<std::int64_t>(std::floor(c.y())),
