@@ -61,6 +61,7 @@ struct BatchOptions {
   bool scene = false;
   int object = 0;
   std::string camera_pose;  // base_from_camera file for every capture ("" = level by the table)
+  ScenePrep::Segmentation segmentation = ScenePrep{}.segmentation;
   // Object mode: the pool's table plane (z = 0 in the cloud's frame, unless these say otherwise).
   bool on_table = false;
   bool no_table = false;
@@ -237,7 +238,12 @@ json paramsJson(const BatchOptions& o) {
   if (o.method.selection.max_grasps > 0) {  // absent: old hashes hold
     p["selection"]["max_grasps"] = o.method.selection.max_grasps;
   }
-  if (o.scene) p["scene_object"] = o.object;
+  if (o.scene) {
+    p["scene_object"] = o.object;
+    // Convexity became the default after Euclidean: a scene run keyed without it is not reused.
+    p["scene_segmentation"] =
+        o.segmentation == ScenePrep::Segmentation::kConvexity ? "convexity" : "euclidean";
+  }
   // The contents of referenced files count, not only their names.
   if (!o.hand.empty()) p["pool"]["hand_hash"] = fnv1a64Hex(fileBytes(o.hand, "hand geometry"));
   if (!o.camera_pose.empty()) {
@@ -319,6 +325,7 @@ void processCloud(const BatchOptions& o, const Item& item, const FileStamp& stam
   if (o.scene) {
     ScenePrep prep;
     prep.object_index = o.object;
+    prep.segmentation = o.segmentation;
     if (!o.camera_pose.empty()) prep.base_from_camera = loadPose(o.camera_pose);
     run.scene = prep;
   }
@@ -549,6 +556,7 @@ const RegisterCommand kRegister("batch", [](CLI::App& parent) {
   cmd->add_option("--camera-pose", o->camera_pose,
                   "With --scene: base_from_camera (4x4 row-major matrix file) for every capture")
       ->check(CLI::ExistingFile);
+  addSegmentationFlag(cmd, o->segmentation);
   cmd->add_flag("--on-table", o->on_table,
                 "Object clouds: shift each so that its lowest point is on the table z = 0");
   cmd->add_flag("--no-table", o->no_table, "Object clouds: no table check in the pool");

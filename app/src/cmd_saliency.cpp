@@ -30,6 +30,7 @@ struct SaliencyOptions {
   std::string units = "m";
   int object = -1;
   std::string camera_pose;
+  ScenePrep::Segmentation segmentation = ScenePrep{}.segmentation;
   MethodParams method;  // the saliency section is this command's
 };
 
@@ -180,6 +181,7 @@ void runSaliency(const SaliencyOptions& o) {
   if (o.object >= 0) {
     ScenePrep prep;
     prep.object_index = o.object;
+    prep.segmentation = o.segmentation;
     if (!o.camera_pose.empty()) prep.base_from_camera = loadPose(o.camera_pose);
     run.scene = prep;
     source = "scene object " + std::to_string(o.object);
@@ -231,6 +233,7 @@ const RegisterCommand kRegister("saliency", [](CLI::App& parent) {
   cmd->add_option("--camera-pose", o->camera_pose,
                   "With --object: base_from_camera as a 4x4 row-major matrix file")
       ->check(CLI::ExistingFile);
+  addSegmentationFlag(cmd, o->segmentation);
   for (const char* flag : {"--normal-k", "--normal-radius", "--interconnection-radius",
                            "--interconnection-k", "--supervoxel-boundaries", "--thinning"}) {
     addMethodFlag(cmd, o->method, flag);

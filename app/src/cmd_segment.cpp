@@ -28,6 +28,7 @@ struct SegmentOptions {
   std::string seed_point;
   bool no_crop = false;
   double max_depth = 1.5;
+  ScenePrep::Segmentation segmentation = ScenePrep{}.segmentation;
 };
 
 struct SegmentRow {
@@ -56,6 +57,7 @@ SegmentRow segmentOne(const SegmentOptions& o, const std::string& input, const s
   if (!o.seed_point.empty()) prep.seed_point = parseVector3(o.seed_point, "--seed-point");
   prep.crop_to_table = !o.no_crop;
   prep.max_depth = o.max_depth;
+  prep.segmentation = o.segmentation;
   const Scene scene = prepareScene(*loaded.cloud, prep);
 
   ensureDirectory(out);
@@ -191,6 +193,7 @@ const RegisterCommand kRegister("segment", [](CLI::App& parent) {
       ->check(numberIn(0, 100, "a depth in metres, 0 = no limit"))
       ->capture_default_str();
   cmd->add_flag("--no-crop", o->no_crop, "Do not crop to the table's convex hull");
+  addSegmentationFlag(cmd, o->segmentation);
   cmd->callback([o] { runSegment(*o); });
 });
 

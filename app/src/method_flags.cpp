@@ -1,5 +1,7 @@
 #include "method_flags.h"
 
+#include <map>
+#include <string>
 #include <type_traits>
 
 #include "palpate/core/error.h"
@@ -78,6 +80,20 @@ CLI::Validator seedNumber(const std::string& what) {
   const ParamSpec* seed = findParamByFlag("--seed");
   if (!seed) throw InternalError("the pool seed is not described");
   return checkAs(*seed, what, true);
+}
+
+CLI::Option* addSegmentationFlag(CLI::App* cmd, ScenePrep::Segmentation& mode) {
+  const std::map<std::string, ScenePrep::Segmentation> names{
+      {"convexity", ScenePrep::Segmentation::kConvexity},
+      {"euclidean", ScenePrep::Segmentation::kEuclidean}};
+  return cmd
+      ->add_option("--segmentation", mode,
+                   "How clusters become objects. convexity: each cluster is cut into its convex "
+                   "parts, so objects in contact come apart; euclidean: one object per cluster "
+                   "(docs/method.md, Preprocessing)")
+      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
+      ->default_str(ScenePrep{}.segmentation == ScenePrep::Segmentation::kConvexity ? "convexity"
+                                                                                    : "euclidean");
 }
 
 }  // namespace palpate::app

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "palpate/core/method_params.h"
+#include "palpate/core/scene.h"
 
 namespace palpate::app {
 
@@ -31,5 +32,9 @@ CLI::Validator wholeNumberIn(long long lo, long long hi, const std::string& what
 CLI::Validator numberIn(double lo, double hi, const std::string& what);
 // A seed: a whole number in [0, 2^64 - 1], no sign.
 CLI::Validator seedNumber(const std::string& what);
+
+// Adds --segmentation (convexity | euclidean; default ScenePrep's), bound to `mode`, which must
+// outlive the command.
+CLI::Option* addSegmentationFlag(CLI::App* cmd, ScenePrep::Segmentation& mode);
 
 }  // namespace palpate::app

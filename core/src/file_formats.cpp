@@ -286,13 +286,16 @@ json sceneSummaryJson(const Scene& scene, const std::vector<std::string>& object
           {"table_inliers", scene.table_inliers},
           {"above_table", scene.above_table},
           {"after_outliers", scene.after_outliers},
+          {"floating_clusters", scene.floating_clusters},
+          {"clusters", scene.clusters},
           {"objects", objects},
           {"object_of_interest", scene.object_of_interest},
           {"timings_ms",
            {{"plane", scene.timings.plane_ms},
             {"crop", scene.timings.crop_ms},
             {"outliers", scene.timings.outliers_ms},
-            {"clustering", scene.timings.clustering_ms}}}};
+            {"clustering", scene.timings.clustering_ms},
+            {"convexity", scene.timings.convexity_ms}}}};
 }
 
 json saliencyRunJson(const SaliencyMap& map, std::size_t tactile_poses, double poses_ms,

@@ -21,6 +21,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/convex_hull.h>
 
+#include "convexity_segmentation.h"
 #include "palpate/core/error.h"
 #include "scene_filters.h"
 
@@ -28,6 +29,10 @@ namespace palpate {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A convex segment rests on the table when its lowest point is at most this much above the table
+// band (min_height): depth noise, outlier removal and the supervoxel grid thin an object's foot.
+constexpr double kSupportMargin = 0.01;  // m
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -47,6 +52,19 @@ void checkParams(const ScenePrep& p) {
   if (!(p.cluster_tolerance > 0)) bad("cluster_tolerance", p.cluster_tolerance, "must be > 0 m");
   if (p.min_cluster_points < 1) bad("min_cluster_points", p.min_cluster_points, "must be >= 1");
   if (p.camera_up && !(p.camera_up->norm() > 0)) bad("camera_up", 0, "must be non-zero");
+  if (!(p.convexity_voxel > 0)) bad("convexity_voxel", p.convexity_voxel, "must be > 0 m");
+  if (!(p.convexity_seed >= p.convexity_voxel)) {
+    bad("convexity_seed", p.convexity_seed, "must be >= convexity_voxel (m)");
+  }
+  if (!(p.convexity_tolerance_deg >= 0 && p.convexity_tolerance_deg < 90)) {
+    bad("convexity_tolerance_deg", p.convexity_tolerance_deg, "must be in [0, 90) deg");
+  }
+  if (p.convexity_min_supervoxels < 1) {
+    bad("convexity_min_supervoxels", p.convexity_min_supervoxels, "must be >= 1");
+  }
+  if (!(p.convexity_inside_curvature >= 0)) {
+    bad("convexity_inside_curvature", p.convexity_inside_curvature, "must be >= 0 (1/m)");
+  }
 }
 
 struct PlaneFit {
@@ -270,12 +288,52 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
   scene.after_outliers = kept.size();
   scene.timings.outliers_ms = msSince(t0);
 
-  // Euclidean clustering; objects must rest on the table.
+  // Euclidean clustering; clusters must rest on the table. The test runs before the convexity cut:
+  // an object seen behind another one has its foot hidden, and its segment starts high above the
+  // table.
   t0 = Clock::now();
-  const auto clusters = detail::euclideanClusters(candidates, kept, params.cluster_tolerance,
-                                                  params.min_cluster_points,
-                                                  params.max_cluster_points);
+  auto clusters = detail::euclideanClusters(candidates, kept, params.cluster_tolerance,
+                                            params.min_cluster_points, params.max_cluster_points);
   const Eigen::Vector4d table = scene.table_plane;
+  const auto floating = [&](const std::vector<int>& cluster) {
+    if (params.max_base_height < 0) return false;
+    double lowest = std::numeric_limits<double>::max();
+    for (int k : cluster) {
+      const Eigen::Vector3d v = (*candidates)[k].getVector3fMap().cast<double>();
+      lowest = std::min(lowest, table.head<3>().dot(v) + table[3]);
+    }
+    return lowest > params.max_base_height;
+  };
+  const std::size_t found = clusters.size();
+  clusters.erase(std::remove_if(clusters.begin(), clusters.end(), floating), clusters.end());
+  scene.floating_clusters = found - clusters.size();
+  scene.clusters = clusters.size();
+  scene.timings.clustering_ms = msSince(t0);
+
+  if (params.segmentation == ScenePrep::Segmentation::kConvexity) {
+    t0 = Clock::now();
+    detail::ConvexityParams convexity;
+    convexity.voxel = params.convexity_voxel;
+    convexity.seed = params.convexity_seed;
+    convexity.tolerance_deg = params.convexity_tolerance_deg;
+    convexity.sanity_check = params.convexity_sanity_check;
+    convexity.min_points = params.min_cluster_points;
+    convexity.min_supervoxels = params.convexity_min_supervoxels;
+    convexity.max_concave_curvature = params.convexity_inside_curvature;
+    convexity.support_height = params.min_height + kSupportMargin;
+    convexity.table = scene.table_plane;
+    convexity.camera_from_points = scene.base_from_camera.inverse();
+    std::vector<std::vector<int>> segments;
+    for (const auto& cluster : clusters) {
+      for (auto& segment : detail::convexSegments(candidates, cluster, convexity)) {
+        segments.push_back(std::move(segment));
+      }
+    }
+    detail::sortBySize(segments);
+    clusters = std::move(segments);
+    scene.timings.convexity_ms = msSince(t0);
+  }
+
   for (const auto& cluster : clusters) {
     SceneObject obj;
     obj.index = static_cast<int>(scene.objects.size());
@@ -283,7 +341,6 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
     obj.cloud->reserve(cluster.size());
     obj.min = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
     obj.max = -obj.min;
-    double lowest = std::numeric_limits<double>::max();
     for (int k : cluster) {
       const PointT& q = (*candidates)[k];
       obj.indices.push_back(candidate_source[k]);
@@ -292,16 +349,10 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
       obj.centroid += v;
       obj.min = obj.min.cwiseMin(v);
       obj.max = obj.max.cwiseMax(v);
-      lowest = std::min(lowest, table.head<3>().dot(v) + table[3]);
-    }
-    if (params.max_base_height >= 0 && lowest > params.max_base_height) {
-      ++scene.floating_clusters;
-      continue;
     }
     obj.centroid /= static_cast<double>(obj.indices.size());
     scene.objects.push_back(std::move(obj));
   }
-  scene.timings.clustering_ms = msSince(t0);
 
   // The object of interest.
   if (params.object_index) {

@@ -134,11 +134,15 @@ std::vector<std::vector<int>> euclideanClusters(const CloudConstPtr& cloud,
     std::sort(points.begin(), points.end());
     clusters.push_back(std::move(points));
   }
+  sortBySize(clusters);
+  return clusters;
+}
+
+void sortBySize(std::vector<std::vector<int>>& clusters) {
   std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
     if (a.size() != b.size()) return a.size() > b.size();
     return a.front() < b.front();
   });
-  return clusters;
 }
 
 }  // namespace palpate::detail

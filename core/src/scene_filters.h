@@ -22,4 +22,7 @@ std::vector<std::vector<int>> euclideanClusters(const CloudConstPtr& cloud,
                                                 const std::vector<int>& indices, double tolerance,
                                                 int min_points, int max_points);
 
+// Sorts clusters (ascending indices each) by size, largest first, ties by first index.
+void sortBySize(std::vector<std::vector<int>>& clusters);
+
 }  // namespace palpate::detail

@@ -4,6 +4,7 @@
 // world frame (Z up, table at z = 0) with boxes and cylinders standing on it, seen from a camera.
 
 #include <cmath>
+#include <cstddef>
 #include <random>
 #include <vector>
 
@@ -14,13 +15,20 @@
 namespace palpate::testing {
 
 struct SyntheticObject {
-  std::vector<Eigen::Vector3d> points;  // world frame
-  Eigen::Vector3d centroid_above(double min_height) const {
+  std::vector<Eigen::Vector3d> points;   // world frame
+  std::vector<Eigen::Vector3d> normals;  // outward unit normals, one per point
+  // Whether point i faces a camera at `eye` (world frame): a depth camera sees only surfaces
+  // that face it.
+  bool faces(std::size_t i, const Eigen::Vector3d& eye) const {
+    return normals[i].dot(eye - points[i]) > 0;
+  }
+  // Centroid of the points higher than min_height that a camera at `eye` sees.
+  Eigen::Vector3d centroid_above(double min_height, const Eigen::Vector3d& eye) const {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     int n = 0;
-    for (const auto& p : points) {
-      if (p.z() > min_height) {
-        c += p;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (points[i].z() > min_height && faces(i, eye)) {
+        c += points[i];
         ++n;
       }
     }
@@ -28,24 +36,40 @@ struct SyntheticObject {
   }
 };
 
-inline void addPoint(SyntheticObject& obj, const Eigen::Vector3d& p) { obj.points.push_back(p); }
+inline void addPoint(SyntheticObject& obj, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  obj.points.push_back(p);
+  obj.normals.push_back(n);
+}
 
 // An axis-aligned box standing on the table, centred at (cx, cy), sampled on its 5 visible faces.
 inline SyntheticObject makeBox(double cx, double cy, double sx, double sy, double sz, double step) {
   SyntheticObject obj;
   for (double u = -sx / 2; u <= sx / 2 + 1e-9; u += step)
-    for (double v = -sy / 2; v <= sy / 2 + 1e-9; v += step) addPoint(obj, {cx + u, cy + v, sz});
+    for (double v = -sy / 2; v <= sy / 2 + 1e-9; v += step)
+      addPoint(obj, {cx + u, cy + v, sz}, Eigen::Vector3d::UnitZ());
   for (double u = -sx / 2; u <= sx / 2 + 1e-9; u += step)
     for (double h = step; h < sz; h += step) {
-      addPoint(obj, {cx + u, cy - sy / 2, h});
-      addPoint(obj, {cx + u, cy + sy / 2, h});
+      addPoint(obj, {cx + u, cy - sy / 2, h}, -Eigen::Vector3d::UnitY());
+      addPoint(obj, {cx + u, cy + sy / 2, h}, Eigen::Vector3d::UnitY());
     }
   for (double v = -sy / 2 + step; v < sy / 2 - 1e-9; v += step)
     for (double h = step; h < sz; h += step) {
-      addPoint(obj, {cx - sx / 2, cy + v, h});
-      addPoint(obj, {cx + sx / 2, cy + v, h});
+      addPoint(obj, {cx - sx / 2, cy + v, h}, -Eigen::Vector3d::UnitX());
+      addPoint(obj, {cx + sx / 2, cy + v, h}, Eigen::Vector3d::UnitX());
     }
   return obj;
+}
+
+// A horizontal disk facing up (+Z), centred at (cx, cy) at `height`, sampled in rings.
+inline void addDisk(SyntheticObject& obj, double cx, double cy, double radius, double height,
+                    double step) {
+  for (double r = 0; r < radius; r += step) {
+    const int n = std::max(1, static_cast<int>(std::ceil(2 * M_PI * r / step)));
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * k / n;
+      addPoint(obj, {cx + r * std::cos(a), cy + r * std::sin(a), height}, Eigen::Vector3d::UnitZ());
+    }
+  }
 }
 
 inline SyntheticObject makeCylinder(double cx, double cy, double radius, double height,
@@ -55,16 +79,11 @@ inline SyntheticObject makeCylinder(double cx, double cy, double radius, double 
   for (int k = 0; k < around; ++k) {
     const double a = 2 * M_PI * k / around;
     for (double h = step; h < height; h += step) {
-      addPoint(obj, {cx + radius * std::cos(a), cy + radius * std::sin(a), h});
+      addPoint(obj, {cx + radius * std::cos(a), cy + radius * std::sin(a), h},
+               {std::cos(a), std::sin(a), 0.0});
     }
   }
-  for (double r = 0; r < radius; r += step) {
-    const int n = std::max(1, static_cast<int>(std::ceil(2 * M_PI * r / step)));
-    for (int k = 0; k < n; ++k) {
-      const double a = 2 * M_PI * k / n;
-      addPoint(obj, {cx + r * std::cos(a), cy + r * std::sin(a), height});
-    }
-  }
+  addDisk(obj, cx, cy, radius, height, step);
   return obj;
 }
 
@@ -106,16 +125,18 @@ inline Pose randomCameraPose(std::mt19937_64& rng) {
   return world_from_camera;
 }
 
-// All points in the camera frame, with Gaussian noise (m). Object points are labelled 1..n, table 0.
-inline Cloud toCameraCloud(const SyntheticScene& scene, const Pose& world_from_camera,
-                           double noise, std::mt19937_64& rng, std::vector<int>* labels = nullptr) {
+// The points a camera sees, in its frame, with Gaussian noise (m): object points whose surface
+// faces away from the camera are left out (occlusion by other objects is not modelled). Object
+// points are labelled 1..n, table 0.
+inline Cloud toCameraCloud(const SyntheticScene& scene, const Pose& world_from_camera, double noise,
+                           std::mt19937_64& rng, std::vector<int>* labels = nullptr) {
   std::normal_distribution<double> gauss(0.0, noise);
   const Pose camera_from_world = world_from_camera.inverse();
   Cloud cloud;
   auto add = [&](const Eigen::Vector3d& w, int label) {
-    const Eigen::Vector3d c = camera_from_world * w +
-                              (noise > 0 ? Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng))
-                                         : Eigen::Vector3d::Zero());
+    const Eigen::Vector3d c =
+        camera_from_world * w +
+        (noise > 0 ? Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)) : Eigen::Vector3d::Zero());
     PointT p;
     p.getVector3fMap() = c.cast<float>();
     p.r = p.g = p.b = 128;
@@ -125,7 +146,11 @@ inline Cloud toCameraCloud(const SyntheticScene& scene, const Pose& world_from_c
   };
   for (const auto& w : scene.table) add(w, 0);
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    for (const auto& w : scene.objects[i].points) add(w, static_cast<int>(i) + 1);
+    for (std::size_t k = 0; k < scene.objects[i].points.size(); ++k) {
+      if (scene.objects[i].faces(k, world_from_camera.translation())) {
+        add(scene.objects[i].points[k], static_cast<int>(i) + 1);
+      }
+    }
   return cloud;
 }
 

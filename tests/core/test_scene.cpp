@@ -1,8 +1,10 @@
 // Scene preparation (paper III-A): levelling, table removal, clustering, object of interest.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -67,7 +69,8 @@ TEST(PrepareScene, SyntheticTabletopInRandomCameraPosesGivesThreeObjectsAtKnownP
     EXPECT_EQ(std::set<int>(match.begin(), match.end()), (std::set<int>{1, 2, 3}));
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {
       const Eigen::Vector3d expected =
-          truth.objects[match[k] - 1].centroid_above(params.min_height);
+          truth.objects[match[k] - 1].centroid_above(params.min_height,
+                                                   world_from_camera.translation());
       const Eigen::Vector3d found = world_from_base * scene.objects[k].centroid;
       EXPECT_LT((found - expected).norm(), 0.005)
           << "object " << k << " at " << found.transpose() << ", expected " << expected.transpose();
@@ -90,12 +93,15 @@ TEST(PrepareScene, KnownCameraPoseKeepsTheBaseFrame) {
   EXPECT_NEAR(scene.table_plane[2], 1.0, 1e-3);
   EXPECT_NEAR(scene.table_plane[3], 0.0, 1e-3);
   ASSERT_EQ(scene.objects.size(), 3u);
-  // Cylinder at (0.10, 0.14): the seed point picks it.
+  // Cylinder at (0.10, 0.14): the seed point picks it; its centroid is that of its visible side.
   params.seed_point = Eigen::Vector3d(0.10, 0.14, 0.2);
   const Scene picked = prepareScene(cloud, params);
   const auto& obj = picked.objects[picked.object_of_interest];
-  EXPECT_NEAR(obj.centroid.x(), 0.10, 0.005);
-  EXPECT_NEAR(obj.centroid.y(), 0.14, 0.005);
+  const Eigen::Vector3d seen =
+      truth.objects[2].centroid_above(params.min_height, world_from_camera.translation());
+  EXPECT_NEAR(obj.centroid.x(), seen.x(), 0.005);
+  EXPECT_NEAR(obj.centroid.y(), seen.y(), 0.005);
+  EXPECT_GT(std::hypot(seen.x() - 0.10, seen.y() - 0.14), 0.01);  // the seen side, not the axis
 }
 
 TEST(PrepareScene, ObjectIndexSelectsAndOutOfRangeIsAnError) {
@@ -286,34 +292,50 @@ Scene plainPclSegmentation(const Cloud& cloud) {
   return scene;
 }
 
-// The four bundled mOSD scenes and the F1 below which the default pipeline has regressed: what it
-// scored when they were bundled (1.000, 0.800, 0.889, 0.364), rounded down. test31 and test43 hold
-// objects in contact, which Euclidean clustering joins; issue 17's bar (mean >= 0.85, none below
-// 0.6) is not met yet.
+// The four bundled mOSD scenes and the F1 below which the default pipeline has regressed: what
+// the convexity cut scored when it landed (1.000, 1.000, 1.000, 0.857), rounded down. Euclidean
+// clustering alone scored 1.000, 0.800, 0.889, 0.364: test31 and test43 hold objects in contact.
 struct MosdCase {
   const char* file;
   double floor;
 };
 const MosdCase kMosdScenes[] = {
-    {"test0.pcd", 0.95}, {"test31.pcd", 0.75}, {"test34.pcd", 0.85}, {"test43.pcd", 0.33}};
+    {"test0.pcd", 0.95}, {"test31.pcd", 0.95}, {"test34.pcd", 0.95}, {"test43.pcd", 0.85}};
+
+struct MosdScores {
+  Score palpate, euclidean, plain;
+  std::size_t found = 0;
+  int labelled = 0;
+};
+
+MosdScores scoreMosd(const std::string& file) {
+  const LoadedCloud loaded = loadCloud(std::string(PALPATE_SAMPLES) + "/scenes/mosd/" + file);
+  EXPECT_EQ(loaded.labels.size(), loaded.cloud->size());
+  MosdScores s;
+  const Scene scene = prepareScene(*loaded.cloud);
+  s.found = scene.objects.size();
+  s.palpate = scoreAgainstLabels(scene, loaded.labels, 500, &s.labelled);
+  ScenePrep euclidean;
+  euclidean.segmentation = ScenePrep::Segmentation::kEuclidean;
+  s.euclidean = scoreAgainstLabels(prepareScene(*loaded.cloud, euclidean), loaded.labels, 500);
+  s.plain = scoreAgainstLabels(plainPclSegmentation(*loaded.cloud), loaded.labels, 500);
+  return s;
+}
 
 class MosdScene : public ::testing::TestWithParam<MosdCase> {};
 
-// Scored beside the plain PCL pipeline by the same code (the figures of BENCHMARKS.md).
+// Scored beside Euclidean clustering alone and the plain PCL pipeline, by the same code (the
+// figures of BENCHMARKS.md).
 TEST_P(MosdScene, ObjectsMatchTheGroundTruthLabels) {
   const MosdCase c = GetParam();
-  const LoadedCloud loaded = loadCloud(std::string(PALPATE_SAMPLES) + "/scenes/mosd/" + c.file);
-  ASSERT_EQ(loaded.labels.size(), loaded.cloud->size());
-  const Scene scene = prepareScene(*loaded.cloud);
-  int gt = 0;
-  const Score s = scoreAgainstLabels(scene, loaded.labels, 500, &gt);
-  const Score plain = scoreAgainstLabels(plainPclSegmentation(*loaded.cloud), loaded.labels, 500);
+  const MosdScores s = scoreMosd(c.file);
   std::printf(
       "[ mOSD     ] %s: %zu found, %d labelled objects of 500+ points, precision %.3f, "
-      "recall %.3f, F1 %.3f; plain PCL pipeline F1 %.3f\n",
-      c.file, scene.objects.size(), gt, s.precision, s.recall, s.f1(), plain.f1());
-  EXPECT_GE(s.f1(), c.floor);
-  EXPECT_GT(plain.f1(), 0.0);
+      "recall %.3f, F1 %.3f; Euclidean only F1 %.3f; plain PCL pipeline F1 %.3f\n",
+      c.file, s.found, s.labelled, s.palpate.precision, s.palpate.recall, s.palpate.f1(),
+      s.euclidean.f1(), s.plain.f1());
+  EXPECT_GE(s.palpate.f1(), c.floor);
+  EXPECT_GT(s.plain.f1(), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, MosdScene, ::testing::ValuesIn(kMosdScenes),
@@ -321,6 +343,23 @@ INSTANTIATE_TEST_SUITE_P(Bundled, MosdScene, ::testing::ValuesIn(kMosdScenes),
                            std::string name = info.param.file;
                            return name.substr(0, name.find('.'));
                          });
+
+// Issue 17's bar: mean object-level F1 >= 0.85 over the four scenes, none below 0.6.
+TEST(MosdScenes, MeanF1OfTheDefaultPipelineMeetsTheBar) {
+  double sum = 0, lowest = 1, sum_euclidean = 0, sum_plain = 0;
+  for (const auto& c : kMosdScenes) {
+    const MosdScores s = scoreMosd(c.file);
+    sum += s.palpate.f1();
+    lowest = std::min(lowest, s.palpate.f1());
+    sum_euclidean += s.euclidean.f1();
+    sum_plain += s.plain.f1();
+  }
+  const double n = std::size(kMosdScenes);
+  std::printf("[ mOSD     ] mean F1 %.3f (lowest %.3f); Euclidean only %.3f; plain PCL %.3f\n",
+              sum / n, lowest, sum_euclidean / n, sum_plain / n);
+  EXPECT_GE(sum / n, 0.85);
+  EXPECT_GE(lowest, 0.6);
+}
 
 TEST(RealScenes, PclMugSceneHasExactlyOneMugSizedObject) {
   const auto loaded =

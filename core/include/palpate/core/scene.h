@@ -46,6 +46,23 @@ struct ScenePrep {
   // table is floating noise (stereo speckle, a reflection) and is dropped. < 0 disables the test.
   double max_base_height = 0.05;      // m
 
+  // How clusters become objects (docs/method.md "Preprocessing"). kConvexity: each cluster that
+  // rests on the table is cut into locally convex segments (LCCP over supervoxels, Stein et al.
+  // 2014, PCL's LCCPSegmentation), so objects in contact come apart. A segment that is a fragment
+  // (fewer than min_cluster_points points or convexity_min_supervoxels supervoxels) or the inside
+  // of a container (concave as the camera sees it) joins the neighbouring segment it shares the
+  // longest boundary with. kEuclidean: one object per cluster.
+  enum class Segmentation { kEuclidean, kConvexity };
+  Segmentation segmentation = Segmentation::kConvexity;
+  double convexity_voxel = 0.0075;      // supervoxel voxel size (m), > 0
+  double convexity_seed = 0.03;         // supervoxel seed spacing (m), >= convexity_voxel
+  double convexity_tolerance_deg = 10;  // concave edges bent by less are kept (deg), [0, 90)
+  bool convexity_sanity_check = true;   // LCCP's sanity criterion (cuts singular connections)
+  int convexity_min_supervoxels = 3;    // >= 1
+  // Mean curvature (1/m) above which a segment concave towards the camera is a container's
+  // inside: 2 is a cylinder of 25 cm radius, a cup's inner wall is about 10. >= 0.
+  double convexity_inside_curvature = 2.0;
+
   // Object of interest: by index (sorted by size, 0 = largest), or nearest to a point (base frame).
   std::optional<int> object_index;
   std::optional<Eigen::Vector3d> seed_point;
@@ -70,10 +87,12 @@ struct Scene {
   std::size_t above_table = 0;          // after the height and hull crop
   std::size_t after_outliers = 0;       // after statistical outlier removal
   std::size_t floating_clusters = 0;    // clusters dropped for not resting on the table
+  std::size_t clusters = 0;             // clusters resting on the table (before the convexity cut)
   std::vector<SceneObject> objects;     // largest first
   int object_of_interest = -1;          // index into objects; -1 when there is none
   struct Timings {
     double plane_ms = 0, crop_ms = 0, outliers_ms = 0, clustering_ms = 0;
+    double convexity_ms = 0;  // supervoxels, LCCP and fragment merging (kConvexity only)
   } timings;
 };
 

@@ -1,0 +1,276 @@
+#include "convexity_segmentation.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <map>
+
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/supervoxel_clustering.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace palpate::detail {
+namespace {
+
+using Xyz = pcl::PointXYZ;
+
+// Supervoxel weights of the distance (PCL's SupervoxelClustering): geometry only, so that a
+// printed box is one object; normals weigh four times the position (the values of PCL's LCCP
+// example; docs/method.md "Preprocessing").
+constexpr float kColourImportance = 0.0f;
+constexpr float kSpatialImportance = 1.0f;
+constexpr float kNormalImportance = 4.0f;
+
+// The quadric fit uses at most this many points of a segment, evenly strided.
+constexpr std::size_t kCurvatureSamples = 4000;
+
+// LCCP segments of one cluster as a graph: their points (indices into the camera-frame cloud) and
+// supervoxel counts, their height ranges above the table, and the number of supervoxel adjacencies
+// each pair shares.
+class SegmentGraph {
+ public:
+  SegmentGraph(int n, const pcl::PointCloud<pcl::PointXYZ>& camera_points)
+      : camera_points_(camera_points),
+        members_(n),
+        supervoxels_(n, 0),
+        inside_(n, -1),
+        lowest_(n, std::numeric_limits<double>::max()),
+        highest_(n, std::numeric_limits<double>::lowest()),
+        shared_(n),
+        merged_into_(n, -1) {}
+
+  // Point k of the camera-frame cloud belongs to segment s and lies `height` above the table (m).
+  void addPoint(int s, int k, double height) {
+    members_[s].push_back(k);
+    lowest_[s] = std::min(lowest_[s], height);
+    highest_[s] = std::max(highest_[s], height);
+  }
+  void addSupervoxel(int s) { ++supervoxels_[s]; }
+  void addAdjacency(int a, int b) {
+    if (a == b) return;
+    ++shared_[a][b];
+    ++shared_[b][a];
+  }
+
+  // Merges, smallest first, every segment that has a neighbour and is a fragment, a container's
+  // inside or a part hanging from its neighbour (see convexSegments), until none is left.
+  void mergeParts(const ConvexityParams& p) {
+    const int n = static_cast<int>(members_.size());
+    for (;;) {
+      int pick = -1, pick_target = -1;
+      for (int s = 0; s < n; ++s) {
+        if (merged_into_[s] >= 0 || shared_[s].empty()) continue;
+        const int target = neighbourOf(s);
+        const bool fragment = size(s) < p.min_points || supervoxels_[s] < p.min_supervoxels;
+        const bool hanging =
+            lowest_[s] > p.support_height && highest_[s] <= highest_[target] + p.hang_tolerance;
+        if (!fragment && !hanging && !inside(s, p.max_concave_curvature)) continue;
+        if (pick < 0 || size(s) < size(pick)) pick = s, pick_target = target;
+      }
+      if (pick < 0) return;
+      merge(pick, pick_target);
+    }
+  }
+
+  // The segment that `s` ended in.
+  int root(int s) const {
+    while (merged_into_[s] >= 0) s = merged_into_[s];
+    return s;
+  }
+
+ private:
+  int size(int s) const { return static_cast<int>(members_[s].size()); }
+
+  // Whether segment s is concave as the camera (the origin) sees it; computed once per segment.
+  bool inside(int s, double max_concave_curvature) {
+    if (inside_[s] < 0) {
+      const std::size_t stride = std::max<std::size_t>(1, members_[s].size() / kCurvatureSamples);
+      std::vector<Eigen::Vector3d> sample;
+      for (std::size_t j = 0; j < members_[s].size(); j += stride) {
+        sample.push_back(camera_points_[members_[s][j]].getVector3fMap().cast<double>());
+      }
+      inside_[s] = meanCurvatureTowards(sample, Eigen::Vector3d::Zero()) > max_concave_curvature;
+    }
+    return inside_[s] > 0;
+  }
+
+  void merge(int from, int into) {
+    members_[into].insert(members_[into].end(), members_[from].begin(), members_[from].end());
+    members_[from].clear();
+    supervoxels_[into] += supervoxels_[from];
+    inside_[into] = -1;  // a new shape
+    lowest_[into] = std::min(lowest_[into], lowest_[from]);
+    highest_[into] = std::max(highest_[into], highest_[from]);
+    for (const auto& [c, count] : shared_[from]) {
+      shared_[c].erase(from);
+      if (c == into) continue;
+      shared_[into][c] += count;
+      shared_[c][into] += count;
+    }
+    shared_[from].clear();
+    merged_into_[from] = into;
+  }
+
+  // The neighbour s shares the most supervoxel adjacencies with (ties: the larger one, then the
+  // earlier one); s must have one.
+  int neighbourOf(int s) const {
+    int target = -1, best = 0;
+    for (const auto& [c, count] : shared_[s]) {  // ascending c: ties keep the earlier one
+      if (target < 0 || count > best || (count == best && size(c) > size(target))) {
+        target = c;
+        best = count;
+      }
+    }
+    return target;
+  }
+
+  const pcl::PointCloud<pcl::PointXYZ>& camera_points_;
+  std::vector<std::vector<int>> members_;
+  std::vector<int> supervoxels_;
+  std::vector<signed char> inside_;  // -1 not computed yet
+  std::vector<double> lowest_, highest_;
+  std::vector<std::map<int, int>> shared_;
+  std::vector<int> merged_into_;
+};
+
+}  // namespace
+
+double meanCurvatureTowards(const std::vector<Eigen::Vector3d>& points,
+                            const Eigen::Vector3d& eye) {
+  if (points.size() < 6) return 0.0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) scatter += (p - centroid) * (p - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter);
+  Eigen::Vector3d h_axis = pca.eigenvectors().col(0);
+  if (h_axis.dot(eye - centroid) < 0) h_axis = -h_axis;
+  const Eigen::Vector3d u_axis = pca.eigenvectors().col(2), v_axis = pca.eigenvectors().col(1);
+  // Normal equations of the 6-term quadric, in centimetres to keep them well conditioned.
+  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = (p - centroid) * 100.0;
+    const double u = d.dot(u_axis), v = d.dot(v_axis);
+    Eigen::Matrix<double, 6, 1> row;
+    row << u * u, v * v, u * v, u, v, 1.0;
+    ata += row * row.transpose();
+    atb += row * d.dot(h_axis);
+  }
+  const Eigen::Matrix<double, 6, 1> q = ata.ldlt().solve(atb);
+  return (q[0] + q[1]) * 100.0;  // 1/cm -> 1/m
+}
+
+std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
+                                             const std::vector<int>& cluster,
+                                             const ConvexityParams& params) {
+  std::vector<int> members(cluster);
+  std::sort(members.begin(), members.end());
+  const int n = static_cast<int>(members.size());
+  // The cluster in the camera frame, where the supervoxels' normals face the camera.
+  pcl::PointCloud<Xyz>::Ptr xyz(new pcl::PointCloud<Xyz>);
+  xyz->reserve(n);
+  const Eigen::Affine3f camera_from_points = params.camera_from_points.cast<float>();
+  for (int i : members) {
+    Xyz q;
+    q.getVector3fMap() = camera_from_points * (*cloud)[i].getVector3fMap();
+    xyz->push_back(q);
+  }
+
+  // Voxels of one size in metres at every depth: PCL's single-camera transform (voxels growing
+  // with depth) is off, so a 7.5 mm voxel means the same on a Kinect scene and a RealSense crop.
+  pcl::SupervoxelClustering<Xyz> vccs(static_cast<float>(params.voxel),
+                                      static_cast<float>(params.seed));
+  vccs.setUseSingleCameraTransform(false);
+  vccs.setInputCloud(xyz);
+  vccs.setColorImportance(kColourImportance);
+  vccs.setSpatialImportance(kSpatialImportance);
+  vccs.setNormalImportance(kNormalImportance);
+  std::map<std::uint32_t, pcl::Supervoxel<Xyz>::Ptr> supervoxels;
+  vccs.extract(supervoxels);
+  if (supervoxels.size() < 2) return {members};
+  std::multimap<std::uint32_t, std::uint32_t> adjacency;
+  vccs.getSupervoxelAdjacency(adjacency);
+
+  pcl::LCCPSegmentation<Xyz> lccp;
+  lccp.setConcavityToleranceThreshold(static_cast<float>(params.tolerance_deg));
+  lccp.setSanityCheck(params.sanity_check);
+  lccp.setKFactor(0);
+  lccp.setSmoothnessCheck(false, static_cast<float>(params.voxel), static_cast<float>(params.seed));
+  lccp.setMinSegmentSize(0);  // fragments are merged below
+  lccp.setInputSupervoxels(supervoxels, adjacency);
+  lccp.segment();
+  std::map<std::uint32_t, std::uint32_t> segment_of_supervoxel;
+  lccp.getSupervoxelToSegmentMap(segment_of_supervoxel);
+
+  // Compact segment ids 0..m-1, in the order of LCCP's labels.
+  std::map<std::uint32_t, int> compact;
+  for (const auto& entry : segment_of_supervoxel) compact.emplace(entry.second, 0);
+  int m = 0;
+  for (auto& entry : compact) entry.second = m++;
+  if (m < 2) return {members};
+  auto segmentOf = [&](std::uint32_t supervoxel) {
+    const auto it = segment_of_supervoxel.find(supervoxel);
+    return it == segment_of_supervoxel.end() ? -1 : compact.at(it->second);
+  };
+
+  // Each point's segment; points outside every supervoxel take their nearest labelled point's.
+  const auto labelled = vccs.getLabeledCloud();
+  std::vector<int> segment(n, -1);
+  pcl::PointCloud<Xyz>::Ptr with_label(new pcl::PointCloud<Xyz>);
+  std::vector<int> with_label_segment;
+  for (int k = 0; k < n; ++k) {
+    const std::uint32_t label = (*labelled)[k].label;
+    if (label != 0) segment[k] = segmentOf(label);
+    if (segment[k] >= 0) {
+      with_label->push_back((*xyz)[k]);
+      with_label_segment.push_back(segment[k]);
+    }
+  }
+  if (with_label->empty()) return {members};
+  if (static_cast<int>(with_label->size()) < n) {
+    pcl::search::KdTree<Xyz> tree;
+    tree.setInputCloud(with_label);
+    std::vector<int> nn(1);
+    std::vector<float> d2(1);
+    for (int k = 0; k < n; ++k) {
+      if (segment[k] >= 0) continue;
+      tree.nearestKSearch((*xyz)[k], 1, nn, d2);
+      segment[k] = with_label_segment[nn[0]];
+    }
+  }
+
+  SegmentGraph graph(m, *xyz);
+  const Eigen::Vector3d up = params.table.head<3>();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d v = (*cloud)[members[k]].getVector3fMap().cast<double>();
+    graph.addPoint(segment[k], k, up.dot(v) + params.table[3]);
+  }
+  for (const auto& entry : supervoxels) {
+    const int s = segmentOf(entry.first);
+    if (s >= 0) graph.addSupervoxel(s);
+  }
+  for (const auto& [a, b] : adjacency) {
+    const int sa = segmentOf(a), sb = segmentOf(b);
+    if (sa >= 0 && sb >= 0) graph.addAdjacency(sa, sb);
+  }
+  graph.mergeParts(params);
+
+  std::map<int, std::vector<int>> by_root;  // ordered by first index: members are ascending
+  std::vector<int> order;
+  for (int k = 0; k < n; ++k) {
+    const int r = graph.root(segment[k]);
+    auto [it, inserted] = by_root.try_emplace(r);
+    if (inserted) order.push_back(r);
+    it->second.push_back(members[k]);
+  }
+  std::vector<std::vector<int>> out;
+  out.reserve(order.size());
+  for (int r : order) out.push_back(std::move(by_root[r]));
+  return out;
+}
+
+}  // namespace palpate::detail
