@@ -17,6 +17,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/pad_footprint.h"
 #include "parallel_failure.h"
+#include "thinning.h"
 
 namespace palpate {
 namespace {
@@ -115,6 +116,8 @@ void PoolParams::validate() const {
           "angle_weight/config_weight/antipodal_weight", ">= 0");
   require(position_bin > 0 && angle_bin > 0, "position_bin/angle_bin", "> 0");
   require(diversity_angle_scale > 0, "diversity_angle_scale", "> 0 rad");
+  require(coverage_thinning >= 0 && coverage_thinning <= 0.01, "coverage_thinning",
+          "in [0, 0.01] m (0 = every point)");
 }
 
 GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const PoolParams& params,
@@ -325,15 +328,23 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
     pool.grasps[i].id = static_cast<int>(i);
     pool.grasps[i].source = GraspSource::kPool;
   }
-  // Expected pad coverage on the full input cloud (each grasp writes its own slot).
+  // Expected pad coverage on the input cloud, thinned first when it is oversampled (docs/method.md
+  // "Adaptive density"); each grasp writes its own slot.
+  const auto tcov = Clock::now();
+  const detail::Thinning thin = params.coverage_thinning > 0 && !pool.grasps.empty()
+                                    ? detail::thinToCubes(object, params.coverage_thinning)
+                                    : detail::Thinning{};
+  const Cloud& measured = thin.reduced ? thin.cloud : object;
   detail::ParallelFailure coverage_failure;
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(pool.grasps.size()); ++i) {
     coverage_failure.run([&] {
-      pool.grasps[i].scores.pad_coverage = padFootprint(object, pool.grasps[i], hand).coverage;
+      pool.grasps[i].scores.pad_coverage = padFootprint(measured, pool.grasps[i], hand).coverage;
     });
   }
   coverage_failure.rethrow();
+  diag.coverage_points = thin.reduced ? thin.cloud.size() : cloud.finite_input;
+  diag.coverage_ms = msSince(tcov);
   pool.stats.sampled = done * static_cast<std::size_t>(n_orient);
   pool.stats.feasible = geometric;  // collision, width, table and antipodal checks passed
   pool.stats.kept = pool.grasps.size();

@@ -2,7 +2,7 @@
 
 // Adaptive density (docs/method.md "Adaptive density"): a cloud denser than the method needs is
 // thinned to one point per cube before the saliency stages, and their per-point results are
-// carried back to every input point.
+// carried back to every input point; the grasp pool measures its pad coverage on the same thinning.
 
 #include <cstddef>
 #include <vector>

@@ -34,8 +34,9 @@ double msSince(Clock::time_point t) {
 struct ChainTimes {
   double saliency = 0, pool = 0, selection = 0;
   std::size_t pool_size = 0, n_a = 0;
-  std::size_t computed_points =
-      0;  // the points saliency ran on (docs/method.md "Adaptive density")
+  // The points saliency ran on (docs/method.md "Adaptive density").
+  std::size_t computed_points = 0;
+  PoolDiagnostics pool_diag;  // the pool's own stage times and counts
 };
 
 ChainTimes methodChain(const Cloud& object, const PoolParams& pool_params,
@@ -47,7 +48,8 @@ ChainTimes methodChain(const Cloud& object, const PoolParams& pool_params,
   t.saliency = msSince(t0);
   t.computed_points = map.computed_points;
   t0 = Clock::now();
-  const GraspPool pool = generateGraspPool(object, robotiqHandE(), pool_params, reach);
+  const GraspPool pool =
+      generateGraspPool(object, robotiqHandE(), pool_params, reach, &t.pool_diag);
   t.pool = msSince(t0);
   t.pool_size = pool.grasps.size();
   t0 = Clock::now();
@@ -226,6 +228,14 @@ void BM_ChainScaling(benchmark::State& state) {
   state.counters["saliency_ms"] = c.saliency;
   state.counters["pool_ms"] = c.pool;
   state.counters["selection_ms"] = c.selection;
+  // The pool's stages (docs/method.md "Adaptive density": the coverage thins an oversampled cloud).
+  state.counters["pool_prepare_ms"] = c.pool_diag.prepare_ms;
+  state.counters["pool_candidates_ms"] = c.pool_diag.candidates_ms;
+  state.counters["pool_ranking_ms"] = c.pool_diag.ranking_ms;
+  state.counters["pool_coverage_ms"] = c.pool_diag.coverage_ms;
+  state.counters["coverage_points"] = static_cast<double>(c.pool_diag.coverage_points);
+  state.counters["pool_voxels"] = static_cast<double>(c.pool_diag.voxels);
+  state.counters["pool"] = static_cast<double>(c.pool_size);
   state.counters["n_a"] = static_cast<double>(c.n_a);
 }
 BENCHMARK(BM_ChainScaling)->Arg(10000)->Arg(40000)->Arg(160000)->Unit(benchmark::kMillisecond);

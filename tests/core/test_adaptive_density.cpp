@@ -1,5 +1,6 @@
 // Adaptive density (docs/method.md "Adaptive density"): the saliency stages run on one point per
-// 1.25 mm cube and every input point takes its cube's results.
+// 1.25 mm cube and every input point takes its cube's results; the pool's pad coverage is
+// measured on such a thinned cloud.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,9 @@
 #include <vector>
 
 #include "palpate/core/cloud_io.h"
+#include "palpate/core/grasp_pool.h"
+#include "palpate/core/hand_geometry.h"
+#include "palpate/core/pad_footprint.h"
 #include "palpate/core/saliency.h"
 #include "palpate/core/tactile_poses.h"
 
@@ -216,6 +220,125 @@ TEST(AdaptiveDensity, A160kCloudAgreesWithDenserAndSparserSamplingsOfItsSurface)
   EXPECT_GE(vs40.salient, 0.80);
   EXPECT_LE(vs40.value, 0.15);
   EXPECT_GE(vs_full.salient, 0.70);
+}
+
+// The grasp pool's side of adaptive density (docs/method.md "Adaptive density"): the grasps are
+// generated on the pool's own 2 mm voxels at any density; only the pad coverage, measured on the
+// input points, thins an oversampled cloud first.
+
+// Two pools with the same grasps in the same order: frames, widths and every score but the
+// coverage bit for bit.
+void expectSameGrasps(const GraspPool& a, const GraspPool& b) {
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t i = 0; i < a.grasps.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(a.grasps[i].frame.matrix(), b.grasps[i].frame.matrix());
+    EXPECT_EQ(a.grasps[i].width, b.grasps[i].width);
+    EXPECT_EQ(a.grasps[i].scores.score, b.grasps[i].scores.score);
+    EXPECT_EQ(a.grasps[i].scores.antipodal, b.grasps[i].scores.antipodal);
+  }
+}
+
+PoolParams coverageAtFullDensity() {
+  PoolParams p;
+  p.coverage_thinning = 0.0;
+  return p;
+}
+
+TEST(AdaptiveDensity, APoolOnACloudThatIsNotOversampledIsUnchanged) {
+  // 40k points of the mug side: about 2 per occupied 1.25 mm cube, so the coverage is measured on
+  // every point and the pool is the full-density one, coverage included.
+  const Cloud side = mugSide(40000);
+  PoolDiagnostics diag;
+  const GraspPool pool = generateGraspPool(side, robotiqHandE(), PoolParams{}, {}, &diag);
+  const GraspPool full = generateGraspPool(side, robotiqHandE(), coverageAtFullDensity());
+  EXPECT_EQ(diag.coverage_points, side.size());
+  ASSERT_GE(pool.grasps.size(), 200u);
+  expectSameGrasps(pool, full);
+  for (std::size_t i = 0; i < pool.grasps.size(); ++i) {
+    const double on_every_point = padFootprint(side, pool.grasps[i], robotiqHandE()).coverage;
+    EXPECT_EQ(pool.grasps[i].scores.pad_coverage, on_every_point) << i;
+    EXPECT_EQ(full.grasps[i].scores.pad_coverage, on_every_point) << i;
+  }
+}
+
+// How much of pool `a` pool `b` reproduces: the share of a's grasps with a grasp of b within
+// 5 mm of its position (the point between the pads) and 15 degrees of its approach, and the mean
+// |pad coverage difference| to the nearest such grasp.
+struct PoolOverlap {
+  double share = 0, coverage = 0;
+};
+PoolOverlap overlap(const GraspPool& a, const GraspPool& b) {
+  const double cos_angle = std::cos(15.0 * M_PI / 180.0);
+  PoolOverlap o;
+  std::size_t close = 0;
+  for (const Grasp& g : a.grasps) {
+    double nearest = 0.005;
+    const Grasp* match = nullptr;
+    for (const Grasp& h : b.grasps) {
+      const double d = (g.position() - h.position()).norm();
+      if (d <= nearest && g.approach().dot(h.approach()) >= cos_angle) {
+        nearest = d;
+        match = &h;
+      }
+    }
+    if (!match) continue;
+    ++close;
+    o.coverage += std::abs(match->scores.pad_coverage - g.scores.pad_coverage);
+  }
+  o.share =
+      static_cast<double>(close) / static_cast<double>(std::max<std::size_t>(1, a.grasps.size()));
+  o.coverage /= static_cast<double>(std::max<std::size_t>(1, close));
+  return o;
+}
+
+// The check for the pool, figures printed: on the 160k-point side the grasps are those of
+// the full-density pool and the coverage moves by a fraction of a pad cell's share; against the
+// pool on its 40k subset (not oversampled, so measured on every point) the pool's size and its
+// grasps' contact points and approach directions agree.
+TEST(AdaptiveDensity, A160kPoolAgreesWithFullDensityAndWithItsSparserSubset) {
+  const Cloud dense = mugSide(160000);
+  const std::vector<int> in_dense = randomSubset(dense.size(), 40000, 8);
+  const Cloud sparse = pick(dense, in_dense);
+  PoolDiagnostics d160, d40;
+  const GraspPool p160 = generateGraspPool(dense, robotiqHandE(), PoolParams{}, {}, &d160);
+  const GraspPool full = generateGraspPool(dense, robotiqHandE(), coverageAtFullDensity());
+  const GraspPool p40 = generateGraspPool(sparse, robotiqHandE(), PoolParams{}, {}, &d40);
+
+  expectSameGrasps(p160, full);
+  double mean_diff = 0, max_diff = 0;
+  for (std::size_t i = 0; i < p160.grasps.size() && i < full.grasps.size(); ++i) {
+    const double d =
+        std::abs(p160.grasps[i].scores.pad_coverage - full.grasps[i].scores.pad_coverage);
+    mean_diff += d;
+    max_diff = std::max(max_diff, d);
+  }
+  mean_diff /= std::max<std::size_t>(1, p160.grasps.size());
+
+  // The sampling alone moves a pool this much: the 40k pool against one drawn with another seed.
+  PoolParams reseeded;
+  reseeded.seed = 2;
+  const GraspPool p40b = generateGraspPool(sparse, robotiqHandE(), reseeded);
+  const PoolOverlap vs40 = overlap(p160, p40), resampled = overlap(p40b, p40);
+  std::printf(
+      "[ density  ] pool on the mug side: 160k points, coverage measured on %zu; 40k subset on "
+      "%zu\n"
+      "[ density  ] 160k thinned vs full-density coverage: mean |difference| %.4f, max %.4f "
+      "(one pad cell = %.4f)\n"
+      "[ density  ] pool sizes 160k %zu, 40k %zu (seed 2: %zu); grasps with a match within 5 mm "
+      "and 15 degrees: 160k in 40k %.1f%% (mean |coverage difference| %.3f), 40k seed 2 in 40k "
+      "%.1f%% (%.3f)\n",
+      d160.coverage_points, d40.coverage_points, mean_diff, max_diff, 1.0 / 180.0,
+      p160.grasps.size(), p40.grasps.size(), p40b.grasps.size(), 100.0 * vs40.share, vs40.coverage,
+      100.0 * resampled.share, resampled.coverage);
+  EXPECT_LT(d160.coverage_points, dense.size() / 4) << "a 160k-point mug side is oversampled";
+  EXPECT_EQ(d40.coverage_points, sparse.size());
+  EXPECT_LE(mean_diff, 0.02);
+  EXPECT_LE(max_diff, 0.1);
+  EXPECT_NEAR(double(p160.grasps.size()), double(p40.grasps.size()), 0.15 * p40.grasps.size());
+  // Against the sparser subset the pool differs about as much as another seed makes it differ.
+  EXPECT_GE(vs40.share, resampled.share - 0.1);
+  EXPECT_LE(vs40.coverage, resampled.coverage + 0.02);
 }
 
 }  // namespace

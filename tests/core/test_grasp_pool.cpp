@@ -429,6 +429,11 @@ TEST(GraspPool, BadInputThrowsAClearError) {
   bad = {};
   bad.friction_cone = 2.0;
   EXPECT_THROW(generateGraspPool(*krylonOnTable(), {}, bad), Error);
+  for (const double cube : {-0.001, 0.02, double(NAN)}) {
+    bad = {};
+    bad.coverage_thinning = cube;
+    EXPECT_THROW(generateGraspPool(*krylonOnTable(), {}, bad), Error) << cube;
+  }
   HandGeometry bad_hand;
   bad_hand.max_width = -1;
   EXPECT_THROW(generateGraspPool(*krylonOnTable(), bad_hand), Error);

@@ -34,7 +34,8 @@ struct PoolParams {
   std::size_t min_grasps = 200;    // keep drawing batches until this many are kept, 0 = one batch
   std::size_t max_samples = 5000;  // cap on all batches together; 0 = every cloud point once
   std::uint64_t seed = 1;          // std::mt19937_64 seed; same seed -> same pool
-  int threads = 0;  // OpenMP threads, [0, kMaxPoolThreads], 0 = OpenMP's default; result is the same
+  int threads =
+      0;  // OpenMP threads, [0, kMaxPoolThreads], 0 = OpenMP's default; result is the same
 
   // Cloud preparation.
   double voxel = 0.002;        // voxel grid leaf (m), 0 = off; each voxel keeps the bounding
@@ -92,6 +93,14 @@ struct PoolParams {
   std::size_t max_grasps = 500;         // 0 = no cut
   double diversity_angle_scale = 0.35;  // rad counted as 1 cm in the pose distance
 
+  // Pad coverage (GraspScores::pad_coverage) on an oversampled cloud is measured on one point per
+  // cube of this size (m, [0, 0.01]), by the saliency's rule (docs/method.md "Adaptive density":
+  // only a cloud with at least 4 points per occupied cube on average is thinned), so its cost
+  // stops growing with the sampling; any other cloud is measured at full density. The grasps do
+  // not depend on it. 1.25 mm = SaliencyParams::thinning, under half a pad cell (about 3 mm).
+  // 0 = every point.
+  double coverage_thinning = 0.00125;
+
   void validate() const;  // throws palpate::Error naming the field
 };
 
@@ -110,8 +119,9 @@ struct PoolDiagnostics {
   std::size_t not_antipodal = 0;  // too few contacts inside the friction cones
   std::size_t duplicates = 0;
   std::size_t unreachable = 0;
-  std::size_t cut = 0;  // removed by the diversity cut
-  double prepare_ms = 0, candidates_ms = 0, ranking_ms = 0;
+  std::size_t cut = 0;              // removed by the diversity cut
+  std::size_t coverage_points = 0;  // points the pad coverage was measured on
+  double prepare_ms = 0, candidates_ms = 0, ranking_ms = 0, coverage_ms = 0;
 };
 
 // Generates feasible parallel-jaw grasps on an object cloud in the base frame (Z up, table at the
