@@ -34,8 +34,7 @@ struct PoolParams {
   std::size_t min_grasps = 200;    // keep drawing batches until this many are kept, 0 = one batch
   std::size_t max_samples = 5000;  // cap on all batches together; 0 = every cloud point once
   std::uint64_t seed = 1;          // std::mt19937_64 seed; same seed -> same pool
-  int threads =
-      0;  // OpenMP threads, [0, kMaxPoolThreads], 0 = OpenMP's default; result is the same
+  int threads = 0;  // OpenMP threads, [0, kMaxPoolThreads], 0 = OpenMP's default; result is the same
 
   // Cloud preparation.
   double voxel = 0.002;        // voxel grid leaf (m), 0 = off; each voxel keeps the bounding
