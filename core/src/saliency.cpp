@@ -43,8 +43,10 @@ void checkParams(const SaliencyParams& p) {
 }
 
 // The value map: exp(-d^2 / (2 sigma^2)), d the distance to the nearest salient point; 0 beyond
-// kSaliencyReach sigma. Counts the salient points.
-void fillValues(const Cloud& cloud, const SaliencyParams& params, SaliencyMap& map) {
+// kSaliencyReach sigma. Counts the salient points. `sources`, when given, are the salient points
+// the distance is measured to (indices into `cloud`, a subset of the salient ones); by default all.
+void fillValues(const Cloud& cloud, const SaliencyParams& params, SaliencyMap& map,
+                const std::vector<int>* sources = nullptr) {
   const std::size_t n = cloud.size();
   std::vector<int> salient_idx;
   for (std::size_t i = 0; i < n; ++i)
@@ -52,6 +54,7 @@ void fillValues(const Cloud& cloud, const SaliencyParams& params, SaliencyMap& m
   map.salient_points = salient_idx.size();
   map.saliency.assign(n, 0.0f);
   if (salient_idx.empty()) return;
+  if (sources) salient_idx = *sources;
   const double inv2s2 = 1.0 / (2.0 * params.sigma * params.sigma);
   const float reach = static_cast<float>(kSaliencyReach * params.sigma);
   // Cells of at least reach / 3: a point far from every salient point looks at 7^3 cells.
@@ -90,12 +93,17 @@ void regroup(const std::vector<int>& label, std::size_t count,
 // The map computed on the thinned cloud, carried back to every point of `cloud`: each input point
 // takes the normal, curvature, region, voxel, supervoxel, combined label and salient flag of its
 // cube's representative; member lists are rebuilt over the input points and the value map is
-// recomputed at full density. Region areas, voxel features, supervoxel centres and normals and
+// recomputed at full density, with distances to the nearest salient representative (at most one
+// cube diagonal more than to the nearest salient input point; a dense salient set would make each
+// lookup scan hundreds of points per grid cell). Region areas, voxel features, supervoxel centres and normals and
 // normals.centroid (which oriented the normals) stay those of the thinned cloud (docs/method.md
 // "Adaptive density").
 SaliencyMap carryBack(SaliencyMap map, const detail::Thinning& t, const Cloud& cloud,
                       const SaliencyParams& params) {
   const std::vector<int>& rep = t.representative;
+  std::vector<int> salient_representatives;  // input indices
+  for (std::size_t j = 0; j < map.salient.size(); ++j)
+    if (map.salient[j]) salient_representatives.push_back(t.source[j]);
   map.points = cloud.size();
   map.finite_points = t.finite_points;
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -120,7 +128,7 @@ SaliencyMap carryBack(SaliencyMap map, const detail::Thinning& t, const Cloud& c
           [&](std::size_t s) -> std::vector<int>& { return sv.supervoxels[s].points; });
   map.labels = carried(map.labels, rep, -1);
   map.salient = carried(map.salient, rep, std::uint8_t{0});
-  fillValues(cloud, params, map);
+  fillValues(cloud, params, map, &salient_representatives);
   return map;
 }
 

@@ -135,6 +135,35 @@ TEST(AdaptiveDensity, EveryPointTakesItsCubesResults) {
   if (pairs > 0) {
     EXPECT_GE(same, 0.8 * pairs);
   }
+  // The value of a point that is not salient is the Gaussian of its distance to the nearest
+  // salient representative: between that of its distance d to the nearest salient point and that
+  // of d plus one cube diagonal. Checked on every 500th point against a brute-force d.
+  std::vector<Eigen::Vector3f> salient;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (m.salient[i]) salient.push_back(c[i].getVector3fMap());
+  ASSERT_FALSE(salient.empty());
+  const SaliencyParams defaults;
+  const double sigma = defaults.sigma, reach = kSaliencyReach * defaults.sigma;
+  const double diagonal = std::sqrt(3.0) * defaults.thinning;
+  auto gauss = [&](double d) { return d >= reach ? 0.0 : std::exp(-d * d / (2 * sigma * sigma)); };
+  std::size_t checked = 0, moved = 0;
+  double shift = 0;  // mean |value - Gaussian of the exact distance|
+  for (std::size_t i = 0; i < c.size(); i += 500) {
+    if (m.salient[i] || !std::isfinite(c[i].x)) continue;
+    float d2 = std::numeric_limits<float>::infinity();
+    for (const auto& q : salient) d2 = std::min(d2, (q - c[i].getVector3fMap()).squaredNorm());
+    const double d = std::sqrt(d2);
+    EXPECT_LE(m.saliency[i], gauss(d) + 1e-5) << i;
+    EXPECT_GE(m.saliency[i], gauss(d + diagonal) - 1e-5) << i;
+    ++checked;
+    moved += std::abs(m.saliency[i] - gauss(d)) > 1e-5;
+    shift += std::abs(m.saliency[i] - gauss(d));
+  }
+  ASSERT_GT(checked, 100u);
+  std::printf(
+      "[ density  ] values of %zu points checked: %zu differ from the exact distance's, by %.4f "
+      "on average\n",
+      checked, moved, shift / static_cast<double>(checked));
 }
 
 // A random subset of `cloud` (sorted indices).
