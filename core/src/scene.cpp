@@ -326,7 +326,10 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
     std::vector<std::vector<int>> segments;
     for (const auto& cluster : clusters) {
       for (auto& segment : detail::convexSegments(candidates, cluster, convexity)) {
-        segments.push_back(std::move(segment));
+        // A small segment that had no neighbour to join is no object, as a small cluster is not.
+        if (static_cast<int>(segment.size()) >= params.min_cluster_points) {
+          segments.push_back(std::move(segment));
+        }
       }
     }
     detail::sortBySize(segments);
