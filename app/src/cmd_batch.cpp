@@ -241,8 +241,7 @@ json paramsJson(const BatchOptions& o) {
   if (o.scene) {
     p["scene_object"] = o.object;
     // Convexity became the default after Euclidean: a scene run keyed without it is not reused.
-    p["scene_segmentation"] =
-        o.segmentation == ScenePrep::Segmentation::kConvexity ? "convexity" : "euclidean";
+    p["scene_segmentation"] = segmentationName(o.segmentation);
   }
   // The contents of referenced files count, not only their names.
   if (!o.hand.empty()) p["pool"]["hand_hash"] = fnv1a64Hex(fileBytes(o.hand, "hand geometry"));

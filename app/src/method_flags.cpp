@@ -82,18 +82,22 @@ CLI::Validator seedNumber(const std::string& what) {
   return checkAs(*seed, what, true);
 }
 
+const char* segmentationName(ScenePrep::Segmentation mode) {
+  return mode == ScenePrep::Segmentation::kConvexity ? "convexity" : "euclidean";
+}
+
 CLI::Option* addSegmentationFlag(CLI::App* cmd, ScenePrep::Segmentation& mode) {
-  const std::map<std::string, ScenePrep::Segmentation> names{
-      {"convexity", ScenePrep::Segmentation::kConvexity},
-      {"euclidean", ScenePrep::Segmentation::kEuclidean}};
+  std::map<std::string, ScenePrep::Segmentation> names;
+  for (auto m : {ScenePrep::Segmentation::kConvexity, ScenePrep::Segmentation::kEuclidean}) {
+    names.emplace(segmentationName(m), m);
+  }
   return cmd
       ->add_option("--segmentation", mode,
                    "How clusters become objects. convexity: each cluster is cut into its convex "
                    "parts, so objects in contact come apart; euclidean: one object per cluster "
                    "(docs/method.md, Preprocessing)")
       ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
-      ->default_str(ScenePrep{}.segmentation == ScenePrep::Segmentation::kConvexity ? "convexity"
-                                                                                    : "euclidean");
+      ->default_str(segmentationName(ScenePrep{}.segmentation));
 }
 
 }  // namespace palpate::app

@@ -36,5 +36,7 @@ CLI::Validator seedNumber(const std::string& what);
 // Adds --segmentation (convexity | euclidean; default ScenePrep's), bound to `mode`, which must
 // outlive the command.
 CLI::Option* addSegmentationFlag(CLI::App* cmd, ScenePrep::Segmentation& mode);
+// The flag's name of a segmentation mode: "convexity" or "euclidean".
+const char* segmentationName(ScenePrep::Segmentation mode);
 
 }  // namespace palpate::app

@@ -74,10 +74,13 @@ class SegmentGraph {
     }
   }
 
-  // The segment that `s` ended in.
-  int root(int s) const {
-    while (merged_into_[s] >= 0) s = merged_into_[s];
-    return s;
+  // The point lists (indices into the camera-frame cloud) of the segments left, unordered; none
+  // empty.
+  std::vector<std::vector<int>> parts() && {
+    std::vector<std::vector<int>> out;
+    for (std::size_t s = 0; s < members_.size(); ++s)
+      if (merged_into_[s] < 0 && !members_[s].empty()) out.push_back(std::move(members_[s]));
+    return out;
   }
 
  private:
@@ -259,17 +262,15 @@ std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
   }
   graph.mergeParts(params);
 
-  std::map<int, std::vector<int>> by_root;  // ordered by first index: members are ascending
-  std::vector<int> order;
-  for (int k = 0; k < n; ++k) {
-    const int r = graph.root(segment[k]);
-    auto [it, inserted] = by_root.try_emplace(r);
-    if (inserted) order.push_back(r);
-    it->second.push_back(members[k]);
+  // Back to indices into `cloud`: members is ascending, so sorted k gives ascending indices.
+  std::vector<std::vector<int>> out = std::move(graph).parts();
+  for (auto& part : out) {
+    std::sort(part.begin(), part.end());
+    for (int& k : part) k = members[k];
   }
-  std::vector<std::vector<int>> out;
-  out.reserve(order.size());
-  for (int r : order) out.push_back(std::move(by_root[r]));
+  std::sort(out.begin(), out.end(), [](const std::vector<int>& a, const std::vector<int>& b) {
+    return a.front() < b.front();
+  });
   return out;
 }
 

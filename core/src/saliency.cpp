@@ -48,13 +48,17 @@ void checkParams(const SaliencyParams& p) {
 void fillValues(const Cloud& cloud, const SaliencyParams& params, SaliencyMap& map,
                 const std::vector<int>* sources = nullptr) {
   const std::size_t n = cloud.size();
-  std::vector<int> salient_idx;
-  for (std::size_t i = 0; i < n; ++i)
-    if (map.salient[i]) salient_idx.push_back(static_cast<int>(i));
-  map.salient_points = salient_idx.size();
+  map.salient_points = static_cast<std::size_t>(std::count_if(
+      map.salient.begin(), map.salient.end(), [](std::uint8_t f) { return f != 0; }));
   map.saliency.assign(n, 0.0f);
-  if (salient_idx.empty()) return;
-  if (sources) salient_idx = *sources;
+  if (map.salient_points == 0) return;
+  std::vector<int> salient_idx;
+  if (sources) {
+    salient_idx = *sources;
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      if (map.salient[i]) salient_idx.push_back(static_cast<int>(i));
+  }
   const double inv2s2 = 1.0 / (2.0 * params.sigma * params.sigma);
   const float reach = static_cast<float>(kSaliencyReach * params.sigma);
   // Cells of at least reach / 3: a point far from every salient point looks at 7^3 cells.
@@ -95,9 +99,9 @@ void regroup(const std::vector<int>& label, std::size_t count,
 // cube's representative; member lists are rebuilt over the input points and the value map is
 // recomputed at full density, with distances to the nearest salient representative (at most one
 // cube diagonal more than to the nearest salient input point; a dense salient set would make each
-// lookup scan hundreds of points per grid cell). Region areas, voxel features, supervoxel centres and normals and
-// normals.centroid (which oriented the normals) stay those of the thinned cloud (docs/method.md
-// "Adaptive density").
+// lookup scan hundreds of points per grid cell). Region areas, voxel features, supervoxel centres
+// and normals and normals.centroid (which oriented the normals) stay those of the thinned cloud
+// (docs/method.md "Adaptive density").
 SaliencyMap carryBack(SaliencyMap map, const detail::Thinning& t, const Cloud& cloud,
                       const SaliencyParams& params) {
   const std::vector<int>& rep = t.representative;

@@ -29,13 +29,13 @@ namespace palpate {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 // A convex segment rests on the table when its lowest point is at most this much above the table
 // band (min_height): depth noise, outlier removal and the supervoxel grid thin an object's foot.
 constexpr double kSupportMargin = 0.01;  // m
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 void checkParams(const ScenePrep& p) {
   auto bad = [](const std::string& field, double value, const std::string& rule) {

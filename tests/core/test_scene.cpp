@@ -322,33 +322,21 @@ MosdScores scoreMosd(const std::string& file) {
   return s;
 }
 
-class MosdScene : public ::testing::TestWithParam<MosdCase> {};
-
-// Scored beside Euclidean clustering alone and the plain PCL pipeline, by the same code (the
-// figures of BENCHMARKS.md).
-TEST_P(MosdScene, ObjectsMatchTheGroundTruthLabels) {
-  const MosdCase c = GetParam();
-  const MosdScores s = scoreMosd(c.file);
-  std::printf(
-      "[ mOSD     ] %s: %zu found, %d labelled objects of 500+ points, precision %.3f, "
-      "recall %.3f, F1 %.3f; Euclidean only F1 %.3f; plain PCL pipeline F1 %.3f\n",
-      c.file, s.found, s.labelled, s.palpate.precision, s.palpate.recall, s.palpate.f1(),
-      s.euclidean.f1(), s.plain.f1());
-  EXPECT_GE(s.palpate.f1(), c.floor);
-  EXPECT_GT(s.plain.f1(), 0.0);
-}
-
-INSTANTIATE_TEST_SUITE_P(Bundled, MosdScene, ::testing::ValuesIn(kMosdScenes),
-                         [](const ::testing::TestParamInfo<MosdCase>& info) {
-                           std::string name = info.param.file;
-                           return name.substr(0, name.find('.'));
-                         });
-
-// Issue 17's bar: mean object-level F1 >= 0.85 over the four scenes, none below 0.6.
+// Each scene against its floor, and issue 17's bar: mean object-level F1 >= 0.85 over the four
+// scenes, none below 0.6. Scored beside Euclidean clustering alone and the plain PCL pipeline, by
+// the same code (the figures of BENCHMARKS.md).
 TEST(MosdScenes, MeanF1OfTheDefaultPipelineMeetsTheBar) {
   double sum = 0, lowest = 1, sum_euclidean = 0, sum_plain = 0;
   for (const auto& c : kMosdScenes) {
+    SCOPED_TRACE(c.file);
     const MosdScores s = scoreMosd(c.file);
+    std::printf(
+        "[ mOSD     ] %s: %zu found, %d labelled objects of 500+ points, precision %.3f, "
+        "recall %.3f, F1 %.3f; Euclidean only F1 %.3f; plain PCL pipeline F1 %.3f\n",
+        c.file, s.found, s.labelled, s.palpate.precision, s.palpate.recall, s.palpate.f1(),
+        s.euclidean.f1(), s.plain.f1());
+    EXPECT_GE(s.palpate.f1(), c.floor);
+    EXPECT_GT(s.plain.f1(), 0.0);
     sum += s.palpate.f1();
     lowest = std::min(lowest, s.palpate.f1());
     sum_euclidean += s.euclidean.f1();
