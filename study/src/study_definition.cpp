@@ -135,11 +135,25 @@ class Checker {
 constexpr int kMaxDepth = 32;
 std::size_t expandedNodeLimit(const std::string& text) { return 4096 + 16 * text.size(); }
 
+std::size_t firstInvalidUtf8(const std::string& text);
+
+// Refuses a key or scalar value that is not UTF-8 once yaml-cpp has decoded it: the text was
+// checked, but yaml-cpp can turn a NUL byte and its neighbour into a byte that is not UTF-8
+// (found by fuzzing: "\x05\x00_" came out as "\x05\xa0"), and the definition is stored as JSON.
+void checkDecodedUtf8(const Checker& c, const YAML::Node& scalar, const std::string& field) {
+  if (firstInvalidUtf8(scalar.Scalar()) != std::string::npos) {
+    c.fail(scalar, field.empty() ? "(top level)" : field,
+           "a key or value is not UTF-8 text once read (a NUL or other control byte in the "
+           "file?); remove the stray byte");
+  }
+}
+
 // Walks the whole tree once, aliases expanded, before anything else reads it: refuses a tree
-// deeper than kMaxDepth, larger than `limit` nodes, or a mapping with a key given twice (YAML
-// forbids it; yaml-cpp would silently use the first).
+// deeper than kMaxDepth, larger than `limit` nodes, a mapping with a key given twice (YAML
+// forbids it; yaml-cpp would silently use the first), or a key or value that is not UTF-8.
 void checkTree(const Checker& c, const YAML::Node& node, const std::string& field, int depth,
                std::size_t& visited, std::size_t limit) {
+  if (node.IsScalar()) checkDecodedUtf8(c, node, field);
   if (++visited > limit) {
     c.fail(node, field.empty() ? "(top level)" : field,
            "the file expands to more than " + std::to_string(limit) +
@@ -158,6 +172,7 @@ void checkTree(const Checker& c, const YAML::Node& node, const std::string& fiel
     std::set<std::string> keys;
     for (const auto& kv : node) {
       const std::string key = c.keyName(kv.first, field);
+      checkDecodedUtf8(c, kv.first, field);
       const std::string child = field.empty() ? key : field + "." + key;
       if (!keys.insert(key).second) {
         c.fail(kv.first, child, "the key is given twice in one mapping; keep one of them");

@@ -77,6 +77,12 @@ TEST(StudyFuzzRegressions, TextThatIsNotUtf8IsRefusedWithItsPosition) {
                                 "title: \xED\xA0\x80\n", "title: \xE2\x82"}) {
     EXPECT_THAT(parseError("palpate_study: 1\n" + bad), HasSubstr("is not UTF-8")) << bad;
   }
+  // A NUL byte is UTF-8 text, but yaml-cpp decoded "\x05\x00_" in a key to the bytes 05 A0
+  // (fuzz_study_definition, a camera section): the decoded key is refused, with its line.
+  const std::string nul =
+      parseError(head + std::string("camera:\n  color: {distortion: [0.1, x\x05\x00_y: ]}\n", 46));
+  EXPECT_THAT(nul, HasSubstr("f.yaml:"));
+  EXPECT_THAT(nul, HasSubstr("is not UTF-8 text once read"));
   EXPECT_EQ(parseError("palpate_study: 1\ntitle: \xE8\xA7\xA6\xE8\xA6\x9A \xF0\x9F\xA4\x96\n"
                        "objects: [{name: a, capture: camera}]\nparticipants: [{id: P1}]\n"),
             "");
