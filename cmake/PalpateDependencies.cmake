@@ -1,7 +1,9 @@
 # Every dependency is a Debian 12 package; scripts/setup installs them.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree octree features filters
-             segmentation sample_consensus surface)
+# The PCL components the libraries use (docs/architecture.md "The two executables").
+set(PALPATE_PCL_COMPONENTS common io search kdtree octree features filters segmentation
+    sample_consensus surface)
+find_package(PCL 1.13 REQUIRED COMPONENTS ${PALPATE_PCL_COMPONENTS})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -9,10 +11,22 @@ find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 
 # PCL exports its include dirs as a variable; wrap them in one interface target marked SYSTEM so
-# that warnings in PCL/VTK/Boost headers do not drown ours.
+# that warnings in PCL/Boost headers do not drown ours. It links the components' own shared
+# libraries, not ${PCL_LIBRARIES} nor PCL's imported pcl_<component> targets: those add every VTK
+# module PCL was built with (rendering, GUISupportQt and so Qt), which the headless palpate must not
+# load, and their include and Qt flags to every file that includes a PCL header. What the
+# component libraries themselves need (pcl_io: VTK's IO and common modules) they load by their own
+# DT_NEEDED entries.
 add_library(palpate_pcl INTERFACE)
 target_include_directories(palpate_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
-target_link_libraries(palpate_pcl INTERFACE ${PCL_LIBRARIES})
+foreach(_component IN LISTS PALPATE_PCL_COMPONENTS)
+  string(TOUPPER ${_component} _upper)
+  target_link_libraries(palpate_pcl INTERFACE ${PCL_${_upper}_LIBRARY})
+endforeach()
+target_link_libraries(palpate_pcl INTERFACE Boost::headers)
+if(TARGET FLANN::FLANN)
+  target_link_libraries(palpate_pcl INTERFACE FLANN::FLANN)
+endif()
 target_compile_definitions(palpate_pcl INTERFACE ${PCL_DEFINITIONS})
 
 # Orocos KDL (liborocos-kdl-dev): its config only sets variables; wrap them in a target.

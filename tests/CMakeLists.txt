@@ -63,6 +63,10 @@ palpate_add_test_suite(app palpate::core nlohmann_json::nlohmann_json)
 # The install test installs this build into a temporary prefix.
 target_compile_definitions(palpate_app_tests PRIVATE PALPATE_CMAKE="${CMAKE_COMMAND}"
                            PALPATE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+if(PALPATE_BUILD_GUI)  # the drawing commands' part (docs/architecture.md "The two executables")
+  target_compile_definitions(palpate_app_tests PRIVATE
+                             PALPATE_GUI_BINARY="$<TARGET_FILE:palpate-gui>")
+endif()
 if(PALPATE_BUILD_GUI)
   palpate_add_test_suite(widgets palpate::widgets palpate::study_sim Qt5::Test)
 endif()

@@ -17,6 +17,7 @@
 
 #include "cli_common.h"
 #include "command_registry.h"
+#include "gui_commands.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/pipeline.h"
@@ -239,8 +240,7 @@ void runFigures(const FiguresOptions& o) {
 
 const RegisterCommand kRegister("figures", [](CLI::App& parent) {
   auto o = std::make_shared<FiguresOptions>();
-  CLI::App* cmd = parent.add_subcommand(
-      "figures", "Regenerate the paper's figures (Figs. 1-3, 6, 7, Table I) on the bundled data");
+  CLI::App* cmd = parent.add_subcommand("figures", guiCommandDescription("figures"));
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
   cmd->add_option("--samples", o->samples,
                   "The bundled samples folder (default: the installed one, 'palpate paths')");

@@ -7,10 +7,11 @@
 #include <memory>
 
 #include "command_registry.h"
+#include "gui_commands.h"
 #include "gui_inputs.h"
-#include "palpate/core/file_formats.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/saliency.h"
 #include "palpate/widgets/offscreen_render.h"
 
@@ -68,8 +69,9 @@ void runRender(const RenderCliOptions& o) {
       throw Error("--subject-view shows the RGB layer; drop --layer " + o.layer);
     }
     if (!o.selection.empty() || !o.poses.empty()) {
-      throw Error("--subject-view shows no algorithm picks and no tactile poses; drop --selection "
-                  "and --poses");
+      throw Error(
+          "--subject-view shows no algorithm picks and no tactile poses; drop --selection "
+          "and --poses");
     }
     options.color_bar = false;
     options.algorithm_picks = false;
@@ -122,7 +124,8 @@ void runRender(const RenderCliOptions& o) {
   if (!o.pool.empty()) content.grasps = loadGraspPool(o.pool).grasps;
   if (!o.poses.empty()) content.tactile_poses = loadTactilePoses(o.poses);
   if (!o.selection.empty()) content.algorithm_pick_ids = loadSelectionIds(o.selection);
-  if (!o.subject_ids.empty()) content.subject_pick_ids = parseGraspIdList(o.subject_ids, "--subject");
+  if (!o.subject_ids.empty())
+    content.subject_pick_ids = parseGraspIdList(o.subject_ids, "--subject");
 
   const widgets::RenderedImage image = widgets::renderOffscreen(content, options);
   widgets::writePng(image, o.out);
@@ -138,10 +141,7 @@ void runRender(const RenderCliOptions& o) {
 
 const RegisterCommand kRegister("render", [](CLI::App& parent) {
   auto o = std::make_shared<RenderCliOptions>();
-  CLI::App* cmd = parent.add_subcommand(
-      "render",
-      "Screenshot of the 3D view to PNG, headless (needs an X display: run under Xvfb, e.g. "
-      "xvfb-run -a palpate render ...)");
+  CLI::App* cmd = parent.add_subcommand("render", guiCommandDescription("render"));
   cmd->add_option("cloud", o->cloud,
                   "Object cloud (PCD/PLY/mesh). For regions/supervoxels/saliency, a PLY with a "
                   "per-vertex 'label' / 'saliency' property (palpate saliency's regions.ply, "

@@ -20,7 +20,8 @@
 #include "palpate/study/session_store.h"
 #include "palpate/study/study_definition.h"
 #ifdef PALPATE_WITH_GUI
-#include "palpate/widgets/study_results.h"
+#include "gui_commands.h"
+#include "launch_gui.h"
 #endif
 
 namespace palpate::app {
@@ -232,19 +233,35 @@ void runExport(const StudyOptions& o) {
             << "\n";
 }
 
-void runReport(const StudyOptions& o) {
-  StoreOptions so;
-  so.read_only = true;
-  SessionStore store(storeDir(o), so);
-  AnalysisOptions ao;
-  ao.include_scripted = o.include_scripted;
-  ao.include_pilot = o.include_pilot;
-  const ReportSummary s = writeReport(store, o.out, ao);
-  std::size_t plots = 0;
+// Fig. 7 as PNG, PDF and SVG, rendered offscreen (no display needed) by palpate-gui, which
+// draws with Qt; returns the number of files written (0 in a build without the GUI part).
+std::size_t writePlots(const StudyOptions& o) {
 #ifdef PALPATE_WITH_GUI
-  // Fig. 7 as PNG, PDF and SVG, rendered offscreen (no display needed).
-  plots = widgets::writeStudyPlots(store, o.out, ao).size();
+  std::vector<std::string> args{kStudyPlotsCommand, "--store", storeDir(o), "--out", o.out};
+  if (o.include_scripted) args.push_back("--include-scripted");
+  if (o.include_pilot) args.push_back("--include-pilot");
+  std::string printed;
+  const int code = runGuiPart(args, printed);
+  if (code != 0) throw CLI::RuntimeError(code);  // palpate-gui said why on stderr
+  return std::stoul(printed);
+#else
+  (void)o;
+  return 0;
 #endif
+}
+
+void runReport(const StudyOptions& o) {
+  ReportSummary s;
+  {
+    StoreOptions so;
+    so.read_only = true;
+    SessionStore store(storeDir(o), so);
+    AnalysisOptions ao;
+    ao.include_scripted = o.include_scripted;
+    ao.include_pilot = o.include_pilot;
+    s = writeReport(store, o.out, ao);
+  }
+  const std::size_t plots = writePlots(o);
   std::cout << "report: Table I with " << s.table.cells.size() << " cell(s) from " << s.records
             << " metric row(s), " << s.excluded << " left out (scripted/pilot), " << plots
             << " plot file(s) -> " << o.out << "/report.md\n";

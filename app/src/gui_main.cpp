@@ -9,6 +9,7 @@
 #include <QTimer>
 
 #include "command_registry.h"
+#include "gui_commands.h"
 #include "gui_main_window.h"
 #include "palpate/core/error.h"
 #include "palpate/widgets/gl_support.h"
@@ -76,8 +77,7 @@ int runGui(const GuiOptions& options, const char* argv0) {
 namespace {
 const RegisterCommand kRegister("gui", [](CLI::App& parent) {
   auto o = std::make_shared<GuiOptions>();
-  CLI::App* cmd =
-      parent.add_subcommand("gui", "Open the desktop tool (what `palpate` with no arguments does)");
+  CLI::App* cmd = parent.add_subcommand("gui", guiCommandDescription("gui"));
   cmd->add_option("study,--study", o->study,
                   "Study definition (YAML); default: the bundled sample study. Ignored in file "
                   "mode (--cloud, --pool, ...)");

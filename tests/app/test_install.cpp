@@ -43,6 +43,11 @@ TEST(Install, TheInstalledToolFindsItsResourcesAndRunsTheSampleStudy) {
   ASSERT_EQ(install.code, 0) << install.output;
   const fs::path share = prefix / "share" / "palpate";
   EXPECT_TRUE(fs::is_regular_file(prefix / "bin" / "palpate"));
+#ifdef PALPATE_GUI_BINARY
+  // The commands that draw, beside it (docs/architecture.md "The two executables").
+  EXPECT_TRUE(fs::is_regular_file(prefix / "libexec" / "palpate-gui"));
+  EXPECT_FALSE(fs::exists(prefix / "bin" / "palpate-gui"));
+#endif
   EXPECT_TRUE(fs::is_regular_file(share / "studies" / "sample_study.yaml"));
   EXPECT_TRUE(fs::is_regular_file(share / "studies" / "paper_study.yaml"));
   EXPECT_TRUE(fs::is_regular_file(share / "hands" / "robotiq_hand_e.json"));
@@ -58,6 +63,13 @@ TEST(Install, TheInstalledToolFindsItsResourcesAndRunsTheSampleStudy) {
       << paths.output;
   EXPECT_EQ(paths.output.find(PALPATE_SAMPLES), std::string::npos)
       << "the installed tool uses the source tree: " << paths.output;
+
+#ifdef PALPATE_GUI_BINARY
+  // The installed palpate hands a drawing command to the installed palpate-gui.
+  const Shell render = shell(run + " render --help");
+  ASSERT_EQ(render.code, 0) << render.output;
+  EXPECT_NE(render.output.find("--subject-view"), std::string::npos) << render.output;
+#endif
 
   const Shell study =
       shell(run + " study run " + quote(share / "studies" / "sample_study.yaml") + " --store " +
