@@ -28,10 +28,14 @@ std::string describeStart(const std::string& head) {
   static const struct {
     const char* magic;
     const char* name;
-  } kKnown[] = {{"\x89PNG", "a PNG image"},     {"\xFF\xD8\xFF", "a JPEG image"},
-                {"%PDF", "a PDF document"},    {"PK\x03\x04", "a ZIP archive"},
-                {"\x1F\x8B", "a gzip archive"}, {"\x93NUMPY", "a NumPy array"},
-                {"{", "JSON text"},            {"solid", "an ASCII STL mesh"},
+  } kKnown[] = {{"\x89PNG", "a PNG image"},
+                {"\xFF\xD8\xFF", "a JPEG image"},
+                {"%PDF", "a PDF document"},
+                {"PK\x03\x04", "a ZIP archive"},
+                {"\x1F\x8B", "a gzip archive"},
+                {"\x93NUMPY", "a NumPy array"},
+                {"{", "JSON text"},
+                {"solid", "an ASCII STL mesh"},
                 {"SQLite format", "an SQLite database"}};
   for (const auto& k : kKnown) {
     if (head.compare(0, std::strlen(k.magic), k.magic) == 0) return k.name;
@@ -118,18 +122,23 @@ void checkNothingReadsAsHeaderAfterData(const std::string& path, std::ifstream& 
   }
 }
 
-FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t file_size) {
-  FileSummary s;
-  s.kind = FileKind::kPcd;
+// What a PCD header declares beyond the summary: each field's SIZE, COUNT and TYPE.
+struct PcdHeader {
   std::vector<std::size_t> sizes, counts;
   std::vector<std::string> types;
   bool have_points = false;
-  std::size_t line_no = 0;
+  std::size_t data_line = 0;  // the DATA line's number
+};
+
+// Reads the header up to its DATA line into `s` and the returned fields; refuses a line that is
+// no PCD keyword (PCL's reader crashes on one, found by fuzzing) and a header without DATA.
+PcdHeader readPcdHeader(const std::string& path, std::ifstream& in, FileSummary& s) {
+  PcdHeader h;
   std::string line;
   std::size_t header_bytes = 0;
   while (boundedLine(in, line, kMaxHeaderBytes + 1)) {
     header_bytes += line.size() + 1;
-    ++line_no;
+    ++h.data_line;
     if (header_bytes > kMaxHeaderBytes) fail(path, "PCD header has no DATA line (file corrupt?)");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     auto tok = split(line);
@@ -138,54 +147,63 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
     if (key == "VERSION" || key == "VIEWPOINT") {
       // Not needed here; PCL reads them.
     } else if (key == "TYPE") {
-      types.assign(tok.begin() + 1, tok.end());
+      h.types.assign(tok.begin() + 1, tok.end());
     } else if (key == "FIELDS") {
       s.fields.assign(tok.begin() + 1, tok.end());
     } else if (key == "SIZE") {
-      for (std::size_t i = 1; i < tok.size(); ++i) sizes.push_back(toSize(path, tok[i], "SIZE"));
+      for (std::size_t i = 1; i < tok.size(); ++i) h.sizes.push_back(toSize(path, tok[i], "SIZE"));
     } else if (key == "COUNT") {
-      for (std::size_t i = 1; i < tok.size(); ++i) counts.push_back(toSize(path, tok[i], "COUNT"));
+      for (std::size_t i = 1; i < tok.size(); ++i)
+        h.counts.push_back(toSize(path, tok[i], "COUNT"));
     } else if (key == "WIDTH" && tok.size() > 1) {
       s.width = toSize(path, tok[1], "WIDTH");
     } else if (key == "HEIGHT" && tok.size() > 1) {
       s.height = toSize(path, tok[1], "HEIGHT");
     } else if (key == "POINTS" && tok.size() > 1) {
       s.points = toSize(path, tok[1], "POINTS");
-      have_points = true;
+      h.have_points = true;
     } else if (key == "DATA") {
       if (tok.size() < 2) fail(path, "PCD DATA line names no encoding");
       s.encoding = tok[1];
       break;
     } else {
-      // PCL's reader crashes on a header line it does not know (found by fuzzing), so refuse it.
       std::string shown;
       for (char c : key.substr(0, 24)) shown += (c >= 32 && c < 127) ? c : '.';
-      fail(path, "PCD header line " + std::to_string(line_no) + " starts with '" + shown +
+      fail(path, "PCD header line " + std::to_string(h.data_line) + " starts with '" + shown +
                      "', not a PCD keyword (VERSION FIELDS SIZE TYPE COUNT WIDTH HEIGHT "
                      "VIEWPOINT POINTS DATA); the header is corrupt: re-export the cloud");
     }
   }
   if (s.encoding.empty()) fail(path, "PCD header ends without a DATA line (truncated file?)");
+  return h;
+}
+
+// The header's fields agree with one another and with PCD's types, sizes and counts; the point
+// count is plausible and WIDTH x HEIGHT = POINTS. Completes s.points, s.height, s.point_bytes.
+void checkPcdFields(const std::string& path, PcdHeader& h, FileSummary& s) {
   if (s.encoding != "ascii" && s.encoding != "binary" && s.encoding != "binary_compressed") {
     fail(path, "unknown PCD DATA encoding '" + s.encoding + "'");
   }
   if (s.fields.empty()) fail(path, "PCD header has no FIELDS");
-  if (sizes.size() != s.fields.size()) fail(path, "PCD SIZE and FIELDS have different lengths");
-  if (counts.empty()) counts.assign(s.fields.size(), 1);
-  if (counts.size() != s.fields.size()) fail(path, "PCD COUNT and FIELDS have different lengths");
-  if (types.size() != s.fields.size()) fail(path, "PCD TYPE and FIELDS have different lengths");
+  if (h.sizes.size() != s.fields.size()) fail(path, "PCD SIZE and FIELDS have different lengths");
+  if (h.counts.empty()) h.counts.assign(s.fields.size(), 1);
+  if (h.counts.size() != s.fields.size()) {
+    fail(path, "PCD COUNT and FIELDS have different lengths");
+  }
+  if (h.types.size() != s.fields.size()) fail(path, "PCD TYPE and FIELDS have different lengths");
   for (std::size_t i = 0; i < s.fields.size(); ++i) {
-    const std::string& t = types[i];
-    const bool size_ok = sizes[i] == 1 || sizes[i] == 2 || sizes[i] == 4 || sizes[i] == 8;
-    const bool type_ok = t == "I" || t == "U" || (t == "F" && (sizes[i] == 4 || sizes[i] == 8));
+    const std::string& t = h.types[i];
+    const std::size_t size = h.sizes[i];
+    const bool size_ok = size == 1 || size == 2 || size == 4 || size == 8;
+    const bool type_ok = t == "I" || t == "U" || (t == "F" && (size == 4 || size == 8));
     if (!size_ok || !type_ok) {
       fail(path, "PCD field '" + s.fields[i] + "' has TYPE '" + t + "' and SIZE " +
-                     std::to_string(sizes[i]) +
+                     std::to_string(size) +
                      "; PCD allows I/U of 1, 2, 4, 8 bytes and F of "
                      "4 or 8");
     }
-    if (counts[i] < 1 || counts[i] > kMaxCount) {
-      fail(path, "PCD field '" + s.fields[i] + "' has COUNT " + std::to_string(counts[i]) +
+    if (h.counts[i] < 1 || h.counts[i] > kMaxCount) {
+      fail(path, "PCD field '" + s.fields[i] + "' has COUNT " + std::to_string(h.counts[i]) +
                      ", outside 1.." + std::to_string(kMaxCount) + " (corrupt header?)");
     }
   }
@@ -193,24 +211,92 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
     fail(path, "PCD declares an implausible WIDTH " + std::to_string(s.width) + " x HEIGHT " +
                    std::to_string(s.height) + " (corrupt header?)");
   }
-  if (!have_points) s.points = s.width * std::max<std::size_t>(s.height, 1);
+  if (!h.have_points) s.points = s.width * std::max<std::size_t>(s.height, 1);
   if (s.height == 0) s.height = 1;
   if (s.width * s.height != s.points) {
-    fail(path, "PCD WIDTH x HEIGHT (" + std::to_string(s.width) + " x " +
-                   std::to_string(s.height) + ") does not match POINTS " +
+    fail(path, "PCD WIDTH x HEIGHT (" + std::to_string(s.width) + " x " + std::to_string(s.height) +
+                   ") does not match POINTS " + std::to_string(s.points));
+  }
+  if (s.points > kMaxPoints)
+    fail(path,
+         "PCD declares an implausible " + std::to_string(s.points) + " points (corrupt header?)");
+  std::size_t point_bytes = 0;
+  for (std::size_t i = 0; i < h.sizes.size(); ++i) point_bytes += h.sizes[i] * h.counts[i];
+  s.point_bytes = point_bytes;
+}
+
+// binary_compressed: the packed sizes' header says the points' bytes and the file holds them.
+void checkCompressedData(const std::string& path, std::ifstream& in, std::uintmax_t available,
+                         std::uintmax_t expected) {
+  std::uint32_t sizes_hdr[2] = {0, 0};
+  if (available < sizeof(sizes_hdr)) fail(path, "truncated: compressed data header missing");
+  in.read(reinterpret_cast<char*>(sizes_hdr), sizeof(sizes_hdr));
+  if (sizes_hdr[1] != expected) {
+    fail(path, "compressed data unpacks to " + std::to_string(sizes_hdr[1]) + " bytes, " +
+                   std::to_string(expected) + " expected (corrupt file?)");
+  }
+  if (available < sizes_hdr[0] + sizeof(sizes_hdr)) {
+    fail(path, "truncated: compressed data holds " + std::to_string(available - sizeof(sizes_hdr)) +
+                   " of " + std::to_string(sizes_hdr[0]) + " bytes");
+  }
+}
+
+// ascii: each row must be the header's values as numbers: PCL's ascii reader turns any other text
+// into points (50 rows of prose became 5000 "finite points").
+void checkAsciiRows(const std::string& path, std::ifstream& in, const PcdHeader& h,
+                    const FileSummary& s) {
+  std::size_t values = 0;
+  for (std::size_t c : h.counts) values += c;
+  std::size_t rows = 0, row_line = h.data_line;
+  // A row longer than this is not a row of numbers (a file of holes has no line breaks).
+  constexpr std::size_t kMaxRowBytes = 1 << 20;
+  for (std::string line; boundedLine(in, line, kMaxRowBytes);) {
+    ++row_line;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    if (line[first] == '#') continue;  // a comment, as PCL's reader skips it
+    if (rows < s.points) {
+      const auto tok = split(line);
+      const auto bad = std::find_if_not(tok.begin(), tok.end(), isNumber);
+      if (tok.size() < values && bad == tok.end() && in.eof()) {
+        // The file ends inside this row (no line break after it): a cut-off file.
+        fail(path, "truncated: ascii data row " + std::to_string(rows + 1) + " (line " +
+                       std::to_string(row_line) + ", the file's last) holds " +
+                       std::to_string(tok.size()) + " of " + std::to_string(values) +
+                       " values, and POINTS says " + std::to_string(s.points) + " rows");
+      }
+      if (tok.size() != values || bad != tok.end()) {
+        std::string shown;
+        for (char c : (bad != tok.end() ? *bad : line).substr(0, 24)) {
+          shown += (c >= 32 && c < 127) ? c : '.';
+        }
+        fail(path, "ascii data row " + std::to_string(rows + 1) + " (line " +
+                       std::to_string(row_line) + ") is not " + std::to_string(values) +
+                       " numbers, one per FIELDS value (" + std::to_string(tok.size()) +
+                       " values; '" + shown +
+                       "' ...); the data is not this header's: "
+                       "re-export the cloud");
+      }
+    }
+    ++rows;
+  }
+  if (rows < s.points) {
+    fail(path, "truncated: " + std::to_string(rows) + " data rows, POINTS says " +
                    std::to_string(s.points));
   }
-  if (s.points > kMaxPoints) fail(path, "PCD declares an implausible " + std::to_string(s.points) +
-                                            " points (corrupt header?)");
-  std::size_t point_bytes = 0;
-  for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * counts[i];
-  s.point_bytes = point_bytes;
+}
+
+FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t file_size) {
+  FileSummary s;
+  s.kind = FileKind::kPcd;
+  PcdHeader h = readPcdHeader(path, in, s);
+  checkPcdFields(path, h, s);
   const std::uintmax_t data_start = static_cast<std::uintmax_t>(in.tellg());
-  checkNothingReadsAsHeaderAfterData(path, in, line_no);
+  checkNothingReadsAsHeaderAfterData(path, in, h.data_line);
   in.clear();
   in.seekg(static_cast<std::streamoff>(data_start));
   const std::uintmax_t available = file_size - std::min(file_size, data_start);
-  const std::uintmax_t expected = static_cast<std::uintmax_t>(point_bytes) * s.points;
+  const std::uintmax_t expected = static_cast<std::uintmax_t>(s.point_bytes) * s.points;
   if (s.encoding == "binary") {
     if (available < expected) {
       fail(path, "truncated: binary data holds " + std::to_string(available) + " bytes, " +
@@ -218,60 +304,9 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
                      " points");
     }
   } else if (s.encoding == "binary_compressed") {
-    std::uint32_t sizes_hdr[2] = {0, 0};
-    if (available < sizeof(sizes_hdr)) fail(path, "truncated: compressed data header missing");
-    in.read(reinterpret_cast<char*>(sizes_hdr), sizeof(sizes_hdr));
-    if (sizes_hdr[1] != expected) {
-      fail(path, "compressed data unpacks to " + std::to_string(sizes_hdr[1]) + " bytes, " +
-                     std::to_string(expected) + " expected (corrupt file?)");
-    }
-    if (available < sizes_hdr[0] + sizeof(sizes_hdr)) {
-      fail(path, "truncated: compressed data holds " +
-                     std::to_string(available - sizeof(sizes_hdr)) + " of " +
-                     std::to_string(sizes_hdr[0]) + " bytes");
-    }
+    checkCompressedData(path, in, available, expected);
   } else {
-    // Each row must be the header's values as numbers: PCL's ascii reader turns any other text
-    // into points (50 rows of prose became 5000 "finite points").
-    std::size_t values = 0;
-    for (std::size_t c : counts) values += c;
-    std::size_t rows = 0, row_line = line_no;
-    // A row longer than this is not a row of numbers (a file of holes has no line breaks).
-    constexpr std::size_t kMaxRowBytes = 1 << 20;
-    while (boundedLine(in, line, kMaxRowBytes)) {
-      ++row_line;
-      const std::size_t first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos) continue;
-      if (line[first] == '#') continue;  // a comment, as PCL's reader skips it
-      if (rows < s.points) {
-        const auto tok = split(line);
-        const auto bad = std::find_if_not(tok.begin(), tok.end(), isNumber);
-        if (tok.size() < values && bad == tok.end() && in.eof()) {
-          // The file ends inside this row (no line break after it): a cut-off file.
-          fail(path, "truncated: ascii data row " + std::to_string(rows + 1) + " (line " +
-                         std::to_string(row_line) + ", the file's last) holds " +
-                         std::to_string(tok.size()) + " of " + std::to_string(values) +
-                         " values, and POINTS says " + std::to_string(s.points) + " rows");
-        }
-        if (tok.size() != values || bad != tok.end()) {
-          std::string shown;
-          for (char c : (bad != tok.end() ? *bad : line).substr(0, 24)) {
-            shown += (c >= 32 && c < 127) ? c : '.';
-          }
-          fail(path, "ascii data row " + std::to_string(rows + 1) + " (line " +
-                         std::to_string(row_line) + ") is not " + std::to_string(values) +
-                         " numbers, one per FIELDS value (" + std::to_string(tok.size()) +
-                         " values; '" + shown +
-                         "' ...); the data is not this header's: "
-                         "re-export the cloud");
-        }
-      }
-      ++rows;
-    }
-    if (rows < s.points) {
-      fail(path, "truncated: " + std::to_string(rows) + " data rows, POINTS says " +
-                     std::to_string(s.points));
-    }
+    checkAsciiRows(path, in, h, s);
   }
   return s;
 }
@@ -280,10 +315,10 @@ std::size_t plyTypeSize(const std::string& path, const std::string& type) {
   static const struct {
     const char* name;
     std::size_t size;
-  } kTypes[] = {{"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},
-                {"ushort", 2}, {"int16", 2},  {"uint16", 2},  {"int", 4},     {"uint", 4},
-                {"int32", 4},  {"uint32", 4}, {"float", 4},   {"float32", 4}, {"double", 8},
-                {"float64", 8}};
+  } kTypes[] = {{"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},
+                {"short", 2}, {"ushort", 2},  {"int16", 2},  {"uint16", 2},
+                {"int", 4},   {"uint", 4},    {"int32", 4},  {"uint32", 4},
+                {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& t : kTypes) {
     if (type == t.name) return t.size;
   }
@@ -454,8 +489,8 @@ FileSummary checkCloudFile(const std::string& path) {
 
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  const bool looks_pcd = head.rfind("# .PCD", 0) == 0 || head.rfind("VERSION", 0) == 0 ||
-                         head.rfind("FIELDS", 0) == 0;
+  const bool looks_pcd =
+      head.rfind("# .PCD", 0) == 0 || head.rfind("VERSION", 0) == 0 || head.rfind("FIELDS", 0) == 0;
   const bool looks_ply = head.rfind("ply\n", 0) == 0 || head.rfind("ply\r\n", 0) == 0;
   if (ext == ".pcd") {
     if (!looks_pcd) fail(path, "not a PCD file (" + describeStart(head) + ")");

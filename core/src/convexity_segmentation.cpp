@@ -167,24 +167,43 @@ double meanCurvatureTowards(const std::vector<Eigen::Vector3d>& points,
   return (q[0] + q[1]) * 100.0;  // 1/cm -> 1/m
 }
 
-std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
-                                             const std::vector<int>& cluster,
-                                             const ConvexityParams& params) {
-  std::vector<int> members(cluster);
-  std::sort(members.begin(), members.end());
-  const int n = static_cast<int>(members.size());
-  // The cluster in the camera frame, where the supervoxels' normals face the camera.
+namespace {
+
+// The cluster's points (ascending indices into `cloud`) in the camera frame, where the
+// supervoxels' normals face the camera.
+pcl::PointCloud<Xyz>::Ptr inCameraFrame(const Cloud& cloud, const std::vector<int>& members,
+                                        const ConvexityParams& params) {
   pcl::PointCloud<Xyz>::Ptr xyz(new pcl::PointCloud<Xyz>);
-  xyz->reserve(n);
+  xyz->reserve(members.size());
   const Eigen::Affine3f camera_from_points = params.camera_from_points.cast<float>();
   for (int i : members) {
     Xyz q;
-    q.getVector3fMap() = camera_from_points * (*cloud)[i].getVector3fMap();
+    q.getVector3fMap() = camera_from_points * cloud[i].getVector3fMap();
     xyz->push_back(q);
   }
+  return xyz;
+}
 
-  // Voxels of one size in metres at every depth: PCL's single-camera transform (voxels growing
-  // with depth) is off, so a 7.5 mm voxel means the same on a Kinect scene and a RealSense crop.
+// PCL's supervoxels of the cluster and LCCP's segments of them: segment ids compacted to
+// 0..m-1, in the order of LCCP's labels.
+struct ConvexPatches {
+  std::map<std::uint32_t, pcl::Supervoxel<Xyz>::Ptr> supervoxels;
+  std::multimap<std::uint32_t, std::uint32_t> adjacency;
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled;  // each point's supervoxel (0: none)
+  std::map<std::uint32_t, std::uint32_t> segment_of_supervoxel;
+  std::map<std::uint32_t, int> compact;
+  int m = 0;
+  int segmentOf(std::uint32_t supervoxel) const {
+    const auto it = segment_of_supervoxel.find(supervoxel);
+    return it == segment_of_supervoxel.end() ? -1 : compact.at(it->second);
+  }
+};
+
+// PCL's supervoxels (VCCS) of the cluster, their adjacency and each point's label. Voxels of one
+// size in metres at every depth: PCL's single-camera transform (voxels growing with depth) is
+// off, so a 7.5 mm voxel means the same on a Kinect scene and a RealSense crop.
+void vccsSupervoxels(const pcl::PointCloud<Xyz>::Ptr& xyz, const ConvexityParams& params,
+                     ConvexPatches& patches) {
   pcl::SupervoxelClustering<Xyz> vccs(static_cast<float>(params.voxel),
                                       static_cast<float>(params.seed));
   vccs.setUseSingleCameraTransform(false);
@@ -192,48 +211,43 @@ std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
   vccs.setColorImportance(kColourImportance);
   vccs.setSpatialImportance(kSpatialImportance);
   vccs.setNormalImportance(kNormalImportance);
-  std::map<std::uint32_t, pcl::Supervoxel<Xyz>::Ptr> supervoxels;
-  vccs.extract(supervoxels);
-  if (supervoxels.size() < 2) return {members};
-  std::multimap<std::uint32_t, std::uint32_t> adjacency;
-  vccs.getSupervoxelAdjacency(adjacency);
+  vccs.extract(patches.supervoxels);
+  if (patches.supervoxels.size() < 2) return;
+  vccs.getSupervoxelAdjacency(patches.adjacency);
+  patches.labelled = vccs.getLabeledCloud();
+}
 
+// LCCP's convexity segmentation of the supervoxels (merging is ours, below).
+void lccpSegments(const ConvexityParams& params, ConvexPatches& patches) {
   pcl::LCCPSegmentation<Xyz> lccp;
   lccp.setConcavityToleranceThreshold(static_cast<float>(params.tolerance_deg));
   lccp.setSanityCheck(params.sanity_check);
   lccp.setKFactor(0);
   lccp.setSmoothnessCheck(false, static_cast<float>(params.voxel), static_cast<float>(params.seed));
   lccp.setMinSegmentSize(0);  // fragments are merged below
-  lccp.setInputSupervoxels(supervoxels, adjacency);
+  lccp.setInputSupervoxels(patches.supervoxels, patches.adjacency);
   lccp.segment();
-  std::map<std::uint32_t, std::uint32_t> segment_of_supervoxel;
-  lccp.getSupervoxelToSegmentMap(segment_of_supervoxel);
+  lccp.getSupervoxelToSegmentMap(patches.segment_of_supervoxel);
+  for (const auto& entry : patches.segment_of_supervoxel) patches.compact.emplace(entry.second, 0);
+  for (auto& entry : patches.compact) entry.second = patches.m++;
+}
 
-  // Compact segment ids 0..m-1, in the order of LCCP's labels.
-  std::map<std::uint32_t, int> compact;
-  for (const auto& entry : segment_of_supervoxel) compact.emplace(entry.second, 0);
-  int m = 0;
-  for (auto& entry : compact) entry.second = m++;
-  if (m < 2) return {members};
-  auto segmentOf = [&](std::uint32_t supervoxel) {
-    const auto it = segment_of_supervoxel.find(supervoxel);
-    return it == segment_of_supervoxel.end() ? -1 : compact.at(it->second);
-  };
-
-  // Each point's segment; points outside every supervoxel take their nearest labelled point's.
-  const auto labelled = vccs.getLabeledCloud();
+// Each point's segment; points outside every supervoxel take their nearest labelled point's.
+// Empty when no point has a segment.
+std::vector<int> pointSegments(const pcl::PointCloud<Xyz>::Ptr& xyz, const ConvexPatches& patches) {
+  const int n = static_cast<int>(xyz->size());
   std::vector<int> segment(n, -1);
   pcl::PointCloud<Xyz>::Ptr with_label(new pcl::PointCloud<Xyz>);
   std::vector<int> with_label_segment;
   for (int k = 0; k < n; ++k) {
-    const std::uint32_t label = (*labelled)[k].label;
-    if (label != 0) segment[k] = segmentOf(label);
+    const std::uint32_t label = (*patches.labelled)[k].label;
+    if (label != 0) segment[k] = patches.segmentOf(label);
     if (segment[k] >= 0) {
       with_label->push_back((*xyz)[k]);
       with_label_segment.push_back(segment[k]);
     }
   }
-  if (with_label->empty()) return {members};
+  if (with_label->empty()) return {};
   if (static_cast<int>(with_label->size()) < n) {
     pcl::search::KdTree<Xyz> tree;
     tree.setInputCloud(with_label);
@@ -245,19 +259,28 @@ std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
       segment[k] = with_label_segment[nn[0]];
     }
   }
+  return segment;
+}
 
-  SegmentGraph graph(m, *xyz);
+// The segments merged into objects (SegmentGraph::mergeParts), as indices into `cloud`, each
+// ascending, ordered by their first index.
+std::vector<std::vector<int>> mergedParts(const Cloud& cloud, const std::vector<int>& members,
+                                          const pcl::PointCloud<Xyz>& xyz,
+                                          const std::vector<int>& segment,
+                                          const ConvexPatches& patches,
+                                          const ConvexityParams& params) {
+  SegmentGraph graph(patches.m, xyz);
   const Eigen::Vector3d up = params.table.head<3>();
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d v = (*cloud)[members[k]].getVector3fMap().cast<double>();
-    graph.addPoint(segment[k], k, up.dot(v) + params.table[3]);
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const Eigen::Vector3d v = cloud[members[k]].getVector3fMap().cast<double>();
+    graph.addPoint(segment[k], static_cast<int>(k), up.dot(v) + params.table[3]);
   }
-  for (const auto& entry : supervoxels) {
-    const int s = segmentOf(entry.first);
+  for (const auto& entry : patches.supervoxels) {
+    const int s = patches.segmentOf(entry.first);
     if (s >= 0) graph.addSupervoxel(s);
   }
-  for (const auto& [a, b] : adjacency) {
-    const int sa = segmentOf(a), sb = segmentOf(b);
+  for (const auto& [a, b] : patches.adjacency) {
+    const int sa = patches.segmentOf(a), sb = patches.segmentOf(b);
     if (sa >= 0 && sb >= 0) graph.addAdjacency(sa, sb);
   }
   graph.mergeParts(params);
@@ -272,6 +295,24 @@ std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
     return a.front() < b.front();
   });
   return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
+                                             const std::vector<int>& cluster,
+                                             const ConvexityParams& params) {
+  std::vector<int> members(cluster);
+  std::sort(members.begin(), members.end());
+  const pcl::PointCloud<Xyz>::Ptr xyz = inCameraFrame(*cloud, members, params);
+  ConvexPatches patches;
+  vccsSupervoxels(xyz, params, patches);
+  if (patches.supervoxels.size() < 2) return {members};
+  lccpSegments(params, patches);
+  if (patches.m < 2) return {members};
+  const std::vector<int> segment = pointSegments(xyz, patches);
+  if (segment.empty()) return {members};
+  return mergedParts(*cloud, members, *xyz, segment, patches, params);
 }
 
 }  // namespace palpate::detail

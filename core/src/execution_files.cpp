@@ -258,6 +258,60 @@ void writeProbeFile(const std::string& path, const ProbeFile& probe) {
   writeAtomically(path, j);
 }
 
+namespace {
+
+// A fault probe's "fault": the step it stopped at and what failed.
+void readFault(const json& fault, const std::string& path, ProbeObservation& o) {
+  const json& step = need(fault, "step", path, "fault.");
+  const bool known =
+      step.is_string() && std::any_of(kProbeFaultSteps.begin(), kProbeFaultSteps.end(),
+                                      [&](const char* s) { return step == s; });
+  if (!known) {
+    throw fieldError(
+        path, "fault.step",
+        "is " + step.dump() + "; must be approach, close, squeeze, release or retreat");
+  }
+  const json& message = need(fault, "message", path, "fault.");
+  if (!message.is_string() || message.get<std::string>().empty()) {
+    throw fieldError(path, "fault.message", "must say what failed");
+  }
+  o.fault_step = step.get<std::string>();
+  o.fault = message.get<std::string>();
+}
+
+// One pad frame `ff` (errors name it): its time, not before `last_t` (the pad's previous frame's),
+// and kPad.rows x kPad.cols tared pressures (kPa).
+PadFrame readPadFrame(const json& j, const std::string& path, const std::string& ff,
+                      double last_t) {
+  PadFrame frame;
+  frame.t_s = finiteNumber(need(j, "t_s", path, ff + "."), path, ff + ".t_s");
+  if (frame.t_s < last_t) throw fieldError(path, ff + ".t_s", "timestamps must not decrease");
+  const json& rows = need(j, "pressure_kpa", path, ff + ".");
+  if (!rows.is_array() || rows.size() != static_cast<std::size_t>(kPad.rows)) {
+    throw fieldError(path, ff + ".pressure_kpa",
+                     "has " + std::to_string(rows.is_array() ? rows.size() : 0) +
+                         " rows; it must be " + std::to_string(kPad.rows) + " rows of " +
+                         std::to_string(kPad.cols) + " taxels (kPa)");
+  }
+  for (int r = 0; r < kPad.rows; ++r) {
+    const std::string fr = ff + ".pressure_kpa[" + std::to_string(r) + "]";
+    if (!rows[r].is_array() || rows[r].size() != static_cast<std::size_t>(kPad.cols)) {
+      throw fieldError(path, fr,
+                       "has " + std::to_string(rows[r].is_array() ? rows[r].size() : 0) +
+                           " taxels; a row has " + std::to_string(kPad.cols));
+    }
+    for (int c = 0; c < kPad.cols; ++c) {
+      const std::string fc = fr + "[" + std::to_string(c) + "]";
+      const double v = finiteNumber(rows[r][c], path, fc);
+      if (v < -1.0) throw fieldError(path, fc, "a tared pressure below -1 kPa");
+      frame.pressure_kpa(r, c) = v;
+    }
+  }
+  return frame;
+}
+
+}  // namespace
+
 ProbeFile readProbeFile(const std::string& path,
                         const std::optional<std::string>& expected_trial_id) {
   const json j = parseFile(path);
@@ -284,24 +338,7 @@ ProbeFile readProbeFile(const std::string& path,
     throw fieldError(path, "outcome", "is " + outcome.dump() + "; must be \"ok\" or \"fault\"");
   }
   o.ok = outcome == "ok";
-  if (!o.ok) {
-    const json& fault = need(j, "fault", path, "");
-    const json& step = need(fault, "step", path, "fault.");
-    const bool known =
-        step.is_string() && std::any_of(kProbeFaultSteps.begin(), kProbeFaultSteps.end(),
-                                        [&](const char* s) { return step == s; });
-    if (!known) {
-      throw fieldError(
-          path, "fault.step",
-          "is " + step.dump() + "; must be approach, close, squeeze, release or retreat");
-    }
-    const json& message = need(fault, "message", path, "fault.");
-    if (!message.is_string() || message.get<std::string>().empty()) {
-      throw fieldError(path, "fault.message", "must say what failed");
-    }
-    o.fault_step = step.get<std::string>();
-    o.fault = message.get<std::string>();
-  }
+  if (!o.ok) readFault(need(j, "fault", path, ""), path, o);
   o.width_m = finiteNumber(need(j, "squeezed_width_m", path, ""), path, "squeezed_width_m");
   if (o.width_m < 0 || o.width_m > 1.0) {
     throw fieldError(path, "squeezed_width_m", "must be in [0, 1] m");
@@ -325,31 +362,8 @@ ProbeFile readProbeFile(const std::string& path,
     double last_t = -1e300;
     for (std::size_t n = 0; n < frames.size(); ++n) {
       const std::string ff = f + ".frames[" + std::to_string(n) + "]";
-      PadFrame frame;
-      frame.t_s = finiteNumber(need(frames[n], "t_s", path, ff + "."), path, ff + ".t_s");
-      if (frame.t_s < last_t) throw fieldError(path, ff + ".t_s", "timestamps must not decrease");
+      const PadFrame frame = readPadFrame(frames[n], path, ff, last_t);
       last_t = frame.t_s;
-      const json& rows = need(frames[n], "pressure_kpa", path, ff + ".");
-      if (!rows.is_array() || rows.size() != static_cast<std::size_t>(kPad.rows)) {
-        throw fieldError(path, ff + ".pressure_kpa",
-                         "has " + std::to_string(rows.is_array() ? rows.size() : 0) +
-                             " rows; it must be " + std::to_string(kPad.rows) + " rows of " +
-                             std::to_string(kPad.cols) + " taxels (kPa)");
-      }
-      for (int r = 0; r < kPad.rows; ++r) {
-        const std::string fr = ff + ".pressure_kpa[" + std::to_string(r) + "]";
-        if (!rows[r].is_array() || rows[r].size() != static_cast<std::size_t>(kPad.cols)) {
-          throw fieldError(path, fr,
-                           "has " + std::to_string(rows[r].is_array() ? rows[r].size() : 0) +
-                               " taxels; a row has " + std::to_string(kPad.cols));
-        }
-        for (int c = 0; c < kPad.cols; ++c) {
-          const std::string fc = fr + "[" + std::to_string(c) + "]";
-          const double v = finiteNumber(rows[r][c], path, fc);
-          if (v < -1.0) throw fieldError(path, fc, "a tared pressure below -1 kPa");
-          frame.pressure_kpa(r, c) = v;
-        }
-      }
       p.frames[k].push_back(frame);
     }
   }

@@ -120,6 +120,218 @@ void PoolParams::validate() const {
           "in [0, 0.01] m (0 = every point)");
 }
 
+namespace {
+
+// The sample, frame, place and collide stages (docs/method.md "Grasp pool") of one batch: the
+// samples order[done, done + batch) x the orientations in parallel; each writes its own slot, so
+// the result does not depend on the thread count or the schedule.
+std::vector<detail::Candidate> evaluateBatch(const detail::PreparedCloud& cloud,
+                                             const detail::PointGrid& grid,
+                                             const detail::HandModel& model,
+                                             const PoolParams& params,
+                                             const std::vector<int>& order, std::size_t done,
+                                             std::size_t batch, int threads) {
+  const int n_orient = params.orientations;
+  std::vector<detail::Candidate> results(batch * static_cast<std::size_t>(n_orient));
+  detail::ParallelFailure failure;
+#pragma omp parallel num_threads(threads)
+  {
+    detail::Workspace ws;
+#pragma omp for schedule(dynamic, 4)
+    for (long b = 0; b < static_cast<long>(batch); ++b) {
+      failure.run([&] {
+        const int sample = order[done + static_cast<std::size_t>(b)];
+        const Eigen::Matrix3d frame = detail::localFrame(cloud, grid, sample, params, ws);
+        detail::loadSampleFrame(cloud, sample, frame, model, params, ws);
+        for (int o = 0; o < n_orient; ++o) {
+          results[static_cast<std::size_t>(b) * n_orient + o] = detail::evaluateCandidate(
+              cloud, sample, frame, params.angle_min + o * params.angle_step, model, params, ws);
+        }
+      });
+    }
+  }
+  failure.rethrow();
+  return results;
+}
+
+// The batch's feasible candidates appended to `feasible` (numbered from done * orientations);
+// each rejected one counted under its reason.
+void collectFeasible(const std::vector<detail::Candidate>& results, std::size_t first,
+                     const Eigen::Vector3d& up, std::vector<Feasible>& feasible,
+                     PoolDiagnostics& diag) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const detail::Candidate& c = results[i];
+    switch (c.reject) {
+      case detail::Reject::kNone: {
+        Feasible f;
+        f.candidate = first + i;
+        f.grasp.frame = c.frame;
+        f.grasp.width = c.width;
+        f.grasp.scores.antipodal = c.antipodal;
+        f.grasp.scores.approach_angle = approachAngle(c.frame.linear().col(0), up);
+        feasible.push_back(std::move(f));
+        break;
+      }
+      case detail::Reject::kNoPlacement:
+        ++diag.no_placement;
+        break;
+      case detail::Reject::kEmptyClosing:
+        ++diag.empty_closing;
+        break;
+      case detail::Reject::kWidth:
+        ++diag.too_wide;
+        break;
+      case detail::Reject::kCollision:
+        ++diag.collision;
+        break;
+      case detail::Reject::kTable:
+        ++diag.table;
+        break;
+      case detail::Reject::kNoContact:
+        ++diag.no_contact;
+        break;
+      case detail::Reject::kNotAntipodal:
+        ++diag.not_antipodal;
+        break;
+    }
+  }
+}
+
+// Duplicates: one grasp per pose bin, the lowest geometric cost (approach angle and antipodal
+// terms; ties: the first candidate). The winners' indices into `feasible`, ascending.
+std::vector<std::size_t> onePerPoseBin(const std::vector<Feasible>& feasible,
+                                       const PoolParams& params, const Eigen::Vector3d& up) {
+  auto geometricCost = [&params](const Grasp& g) {
+    return params.angle_weight * g.scores.approach_angle +
+           params.antipodal_weight * (1.0 - g.scores.antipodal);
+  };
+  std::map<std::array<std::int64_t, 6>, std::size_t> bins;
+  for (std::size_t i = 0; i < feasible.size(); ++i) {
+    const auto key = poseBin(feasible[i].grasp, params, up);
+    auto [it, inserted] = bins.emplace(key, i);
+    if (!inserted && geometricCost(feasible[i].grasp) < geometricCost(feasible[it->second].grasp)) {
+      it->second = i;
+    }
+  }
+  std::vector<std::size_t> winners;
+  for (const auto& kv : bins) winners.push_back(kv.second);
+  std::sort(winners.begin(), winners.end());
+  return winners;
+}
+
+using ReachCache = std::unordered_map<std::size_t, Reachability>;
+
+// Reachability of the winners not yet in the cache (keyed by candidate), in parallel: IK
+// dominates the pool's cost when a hook is given.
+void checkReachability(const std::vector<std::size_t>& winners,
+                       const std::vector<Feasible>& feasible, const ReachabilityFn& reachable,
+                       int threads, ReachCache& reach_cache) {
+  std::vector<std::size_t> todo;
+  std::unordered_map<std::size_t, bool> queued;
+  for (std::size_t w : winners) {
+    const std::size_t c = feasible[w].candidate;
+    if (!reach_cache.count(c) && queued.emplace(c, true).second) todo.push_back(w);
+  }
+  std::vector<Reachability> results(todo.size());
+  detail::ParallelFailure failure;
+#pragma omp parallel for schedule(dynamic, 2) num_threads(threads)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(todo.size()); ++i) {
+    failure.run([&] { results[i] = reachable(feasible[todo[i]].grasp.frame); });
+  }
+  failure.rethrow();
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    reach_cache.emplace(feasible[todo[i]].candidate, results[i]);
+  }
+}
+
+// The rank stage: each winner with its reachability and ranking cost (unreachable ones counted,
+// and dropped unless keep_unreachable), in the winners' order.
+std::vector<Grasp> rankWinners(const std::vector<std::size_t>& winners,
+                               const std::vector<Feasible>& feasible, const PoolParams& params,
+                               const ReachabilityFn& reachable, ReachCache& reach_cache,
+                               PoolDiagnostics& diag) {
+  std::vector<Grasp> kept;
+  diag.unreachable = 0;
+  for (std::size_t w : winners) {
+    Grasp g = feasible[w].grasp;
+    if (reachable) {
+      auto it = reach_cache.find(feasible[w].candidate);
+      if (it == reach_cache.end()) {
+        it = reach_cache.emplace(feasible[w].candidate, reachable(g.frame)).first;
+      }
+      g.reachable = it->second.reachable;
+      g.scores.config_distance = it->second.config_distance.value_or(0.0);
+      if (!g.reachable) {
+        ++diag.unreachable;
+        if (!params.keep_unreachable) continue;
+      }
+    }
+    g.scores.score = params.angle_weight * g.scores.approach_angle +
+                     params.config_weight * g.scores.config_distance +
+                     params.antipodal_weight * (1.0 - g.scores.antipodal);
+    kept.push_back(g);
+  }
+  return kept;
+}
+
+// Farthest-point selection of max_grasps from the best grasp: each next pick is the grasp
+// farthest (in position + rotation) from those already picked; ties go to the better-ranked one.
+// `kept` is ranked; the picks keep their order.
+std::vector<Grasp> diverseCut(const std::vector<Grasp>& kept, const PoolParams& params) {
+  std::vector<Eigen::Quaterniond> quats;
+  for (const Grasp& g : kept) quats.push_back(g.quaternion());
+  auto distance = [&](std::size_t a, std::size_t b) {
+    const double dq = std::abs(quats[a].dot(quats[b]));
+    const double angle = 2.0 * std::acos(std::min(1.0, dq));
+    return (kept[a].position() - kept[b].position()).norm() / 0.01 +
+           angle / params.diversity_angle_scale;
+  };
+  std::vector<double> dist(kept.size(), std::numeric_limits<double>::infinity());
+  std::vector<char> picked(kept.size(), 0);
+  std::vector<std::size_t> chosen;
+  std::size_t next = 0;
+  while (chosen.size() < params.max_grasps) {
+    picked[next] = 1;
+    chosen.push_back(next);
+    std::size_t far = 0;
+    double far_d = -1;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      if (picked[i]) continue;
+      dist[i] = std::min(dist[i], distance(i, next));
+      if (dist[i] > far_d) {
+        far_d = dist[i];
+        far = i;
+      }
+    }
+    next = far;
+  }
+  std::sort(chosen.begin(), chosen.end());
+  std::vector<Grasp> cut;
+  for (std::size_t i : chosen) cut.push_back(kept[i]);
+  return cut;
+}
+
+// Expected pad coverage of each grasp on the input cloud, thinned first when it is oversampled
+// (docs/method.md "Adaptive density"); each grasp writes its own slot. Returns the number of
+// points measured on: the thinned cloud's, or `unthinned` (the input's finite points).
+std::size_t measureCoverage(const Cloud& object, const HandGeometry& hand, const PoolParams& params,
+                            int threads, std::size_t unthinned, std::vector<Grasp>& grasps) {
+  const detail::Thinning thin = params.coverage_thinning > 0 && !grasps.empty()
+                                    ? detail::thinToCubes(object, params.coverage_thinning)
+                                    : detail::Thinning{};
+  const Cloud& measured = thin.reduced ? thin.cloud : object;
+  detail::ParallelFailure coverage_failure;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(grasps.size()); ++i) {
+    coverage_failure.run(
+        [&] { grasps[i].scores.pad_coverage = padFootprint(measured, grasps[i], hand).coverage; });
+  }
+  coverage_failure.rethrow();
+  return thin.reduced ? thin.cloud.size() : unthinned;
+}
+
+}  // namespace
+
 GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const PoolParams& params,
                             const ReachabilityFn& reachable, PoolDiagnostics* diagnostics) {
   const auto t0 = Clock::now();
@@ -141,140 +353,28 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
   const int n_orient = params.orientations;
   const int threads = params.threads > 0 ? params.threads : omp_get_max_threads();
 
+  // Batches of samples until min_grasps survive the duplicates and reachability (or the samples
+  // run out).
   std::vector<Feasible> feasible;
-  std::unordered_map<std::size_t, Reachability> reach_cache;
+  ReachCache reach_cache;
   std::vector<Grasp> kept;
   std::size_t done = 0;
   double cand_ms = 0, rank_ms = 0;
-  std::size_t geometric = 0;
   while (done < max_samples) {
     const auto tc = Clock::now();
     const std::size_t batch = std::min(params.samples, max_samples - done);
-    const std::size_t n_cand = batch * static_cast<std::size_t>(n_orient);
-    std::vector<detail::Candidate> results(n_cand);
-    // Samples x orientations in parallel; each writes its own slot, so the result does not depend
-    // on the thread count or the schedule.
-    detail::ParallelFailure failure;
-#pragma omp parallel num_threads(threads)
-    {
-      detail::Workspace ws;
-#pragma omp for schedule(dynamic, 4)
-      for (long b = 0; b < static_cast<long>(batch); ++b) {
-        failure.run([&] {
-          const int sample = order[done + static_cast<std::size_t>(b)];
-          const Eigen::Matrix3d frame = detail::localFrame(cloud, grid, sample, params, ws);
-          detail::loadSampleFrame(cloud, sample, frame, model, params, ws);
-          for (int o = 0; o < n_orient; ++o) {
-            results[static_cast<std::size_t>(b) * n_orient + o] = detail::evaluateCandidate(
-                cloud, sample, frame, params.angle_min + o * params.angle_step, model, params, ws);
-          }
-        });
-      }
-    }
-    failure.rethrow();
-    for (std::size_t i = 0; i < n_cand; ++i) {
-      const detail::Candidate& c = results[i];
-      switch (c.reject) {
-        case detail::Reject::kNone: {
-          Feasible f;
-          f.candidate = done * n_orient + i;
-          f.grasp.frame = c.frame;
-          f.grasp.width = c.width;
-          f.grasp.scores.antipodal = c.antipodal;
-          f.grasp.scores.approach_angle = approachAngle(c.frame.linear().col(0), up);
-          feasible.push_back(std::move(f));
-          break;
-        }
-        case detail::Reject::kNoPlacement:
-          ++diag.no_placement;
-          break;
-        case detail::Reject::kEmptyClosing:
-          ++diag.empty_closing;
-          break;
-        case detail::Reject::kWidth:
-          ++diag.too_wide;
-          break;
-        case detail::Reject::kCollision:
-          ++diag.collision;
-          break;
-        case detail::Reject::kTable:
-          ++diag.table;
-          break;
-        case detail::Reject::kNoContact:
-          ++diag.no_contact;
-          break;
-        case detail::Reject::kNotAntipodal:
-          ++diag.not_antipodal;
-          break;
-      }
-    }
+    collectFeasible(evaluateBatch(cloud, grid, model, params, order, done, batch, threads),
+                    done * n_orient, up, feasible, diag);
     done += batch;
     ++diag.batches;
     cand_ms += msSince(tc);
 
-    // Duplicates: one grasp per pose bin, the lowest geometric cost (approach angle and antipodal
-    // terms; ties: the first candidate). Reachability comes after, on the survivors only.
+    // Reachability comes after the duplicates, on the survivors only.
     const auto tr = Clock::now();
-    geometric = feasible.size();
-    auto geometricCost = [&params](const Grasp& g) {
-      return params.angle_weight * g.scores.approach_angle +
-             params.antipodal_weight * (1.0 - g.scores.antipodal);
-    };
-    std::map<std::array<std::int64_t, 6>, std::size_t> bins;
-    for (std::size_t i = 0; i < feasible.size(); ++i) {
-      const auto key = poseBin(feasible[i].grasp, params, up);
-      auto [it, inserted] = bins.emplace(key, i);
-      if (!inserted &&
-          geometricCost(feasible[i].grasp) < geometricCost(feasible[it->second].grasp)) {
-        it->second = i;
-      }
-    }
-    std::vector<std::size_t> winners;
-    for (const auto& kv : bins) winners.push_back(kv.second);
-    std::sort(winners.begin(), winners.end());
+    const std::vector<std::size_t> winners = onePerPoseBin(feasible, params, up);
     diag.duplicates = feasible.size() - winners.size();
-
-    // Reachability (cached per candidate; the new ones in parallel: IK dominates the pool's cost
-    // when a hook is given), then the ranking cost.
-    if (reachable) {
-      std::vector<std::size_t> todo;
-      std::unordered_map<std::size_t, bool> queued;
-      for (std::size_t w : winners) {
-        const std::size_t c = feasible[w].candidate;
-        if (!reach_cache.count(c) && queued.emplace(c, true).second) todo.push_back(w);
-      }
-      std::vector<Reachability> results(todo.size());
-      detail::ParallelFailure failure;
-#pragma omp parallel for schedule(dynamic, 2) num_threads(threads)
-      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(todo.size()); ++i) {
-        failure.run([&] { results[i] = reachable(feasible[todo[i]].grasp.frame); });
-      }
-      failure.rethrow();
-      for (std::size_t i = 0; i < todo.size(); ++i) {
-        reach_cache.emplace(feasible[todo[i]].candidate, results[i]);
-      }
-    }
-    kept.clear();
-    diag.unreachable = 0;
-    for (std::size_t w : winners) {
-      Grasp g = feasible[w].grasp;
-      if (reachable) {
-        auto it = reach_cache.find(feasible[w].candidate);
-        if (it == reach_cache.end()) {
-          it = reach_cache.emplace(feasible[w].candidate, reachable(g.frame)).first;
-        }
-        g.reachable = it->second.reachable;
-        g.scores.config_distance = it->second.config_distance.value_or(0.0);
-        if (!g.reachable) {
-          ++diag.unreachable;
-          if (!params.keep_unreachable) continue;
-        }
-      }
-      g.scores.score = params.angle_weight * g.scores.approach_angle +
-                       params.config_weight * g.scores.config_distance +
-                       params.antipodal_weight * (1.0 - g.scores.antipodal);
-      kept.push_back(g);
-    }
+    if (reachable) checkReachability(winners, feasible, reachable, threads, reach_cache);
+    kept = rankWinners(winners, feasible, params, reachable, reach_cache, diag);
     rank_ms += msSince(tr);
     if (kept.size() >= params.min_grasps) break;
   }
@@ -285,38 +385,7 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
     return a.scores.score < b.scores.score;
   });
   if (params.max_grasps > 0 && kept.size() > params.max_grasps) {
-    // Farthest-point selection from the best grasp: each next pick is the grasp farthest (in
-    // position + rotation) from those already picked; ties go to the better-ranked one.
-    std::vector<Eigen::Quaterniond> quats;
-    for (const Grasp& g : kept) quats.push_back(g.quaternion());
-    auto distance = [&](std::size_t a, std::size_t b) {
-      const double dq = std::abs(quats[a].dot(quats[b]));
-      const double angle = 2.0 * std::acos(std::min(1.0, dq));
-      return (kept[a].position() - kept[b].position()).norm() / 0.01 +
-             angle / params.diversity_angle_scale;
-    };
-    std::vector<double> dist(kept.size(), std::numeric_limits<double>::infinity());
-    std::vector<char> picked(kept.size(), 0);
-    std::vector<std::size_t> chosen;
-    std::size_t next = 0;
-    while (chosen.size() < params.max_grasps) {
-      picked[next] = 1;
-      chosen.push_back(next);
-      std::size_t far = 0;
-      double far_d = -1;
-      for (std::size_t i = 0; i < kept.size(); ++i) {
-        if (picked[i]) continue;
-        dist[i] = std::min(dist[i], distance(i, next));
-        if (dist[i] > far_d) {
-          far_d = dist[i];
-          far = i;
-        }
-      }
-      next = far;
-    }
-    std::sort(chosen.begin(), chosen.end());
-    std::vector<Grasp> cut;
-    for (std::size_t i : chosen) cut.push_back(kept[i]);
+    std::vector<Grasp> cut = diverseCut(kept, params);
     diag.cut = kept.size() - cut.size();
     kept = std::move(cut);
   }
@@ -328,25 +397,12 @@ GraspPool generateGraspPool(const Cloud& object, const HandGeometry& hand, const
     pool.grasps[i].id = static_cast<int>(i);
     pool.grasps[i].source = GraspSource::kPool;
   }
-  // Expected pad coverage on the input cloud, thinned first when it is oversampled (docs/method.md
-  // "Adaptive density"); each grasp writes its own slot.
   const auto tcov = Clock::now();
-  const detail::Thinning thin = params.coverage_thinning > 0 && !pool.grasps.empty()
-                                    ? detail::thinToCubes(object, params.coverage_thinning)
-                                    : detail::Thinning{};
-  const Cloud& measured = thin.reduced ? thin.cloud : object;
-  detail::ParallelFailure coverage_failure;
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
-  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(pool.grasps.size()); ++i) {
-    coverage_failure.run([&] {
-      pool.grasps[i].scores.pad_coverage = padFootprint(measured, pool.grasps[i], hand).coverage;
-    });
-  }
-  coverage_failure.rethrow();
-  diag.coverage_points = thin.reduced ? thin.cloud.size() : cloud.finite_input;
+  diag.coverage_points =
+      measureCoverage(object, hand, params, threads, cloud.finite_input, pool.grasps);
   diag.coverage_ms = msSince(tcov);
   pool.stats.sampled = done * static_cast<std::size_t>(n_orient);
-  pool.stats.feasible = geometric;  // collision, width, table and antipodal checks passed
+  pool.stats.feasible = feasible.size();  // collision, width, table and antipodal checks passed
   pool.stats.kept = pool.grasps.size();
   pool.stats.time_ms = msSince(t0);
   diag.candidates_ms = cand_ms;

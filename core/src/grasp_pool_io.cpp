@@ -163,6 +163,87 @@ void saveGraspPoolJson(const std::string& path, const GraspPool& pool) {
   if (!out) throw Error("cannot write the grasp pool file '" + path + "'");
 }
 
+namespace {
+
+// The optional numbers of a grasp, under the same names in JSON keys and CSV columns; `num` reads
+// one by name (std::nullopt when absent) and throws on a value that is not a number.
+template <class Num>
+void readNumbers(GraspFields& f, const Num& num) {
+  f.width = num("width");
+  f.score = num("score");
+  f.antipodal = num("antipodal");
+  f.approach_angle = num("approach_angle_rad");
+  f.config_distance = num("config_distance_rad");
+  f.pad_coverage = num("pad_coverage");
+}
+
+// One entry of the 'grasps' array (`w` names the file and entry in errors), lengths as written.
+GraspFields jsonGrasp(const json& o, const std::string& w) {
+  GraspFields f;
+  auto num = [&](const char* key) -> std::optional<double> {
+    if (!o.contains(key)) return std::nullopt;
+    if (!o[key].is_number()) throw Error(w + ": '" + key + "' must be a number");
+    return o[key].get<double>();
+  };
+  if (o.contains("id")) {
+    if (!o["id"].is_number_integer()) throw Error(w + ": 'id' must be an integer");
+    // get<int>() would silently wrap a larger id (4294967297 -> 1) onto another grasp's.
+    const auto id = o["id"].get<std::int64_t>();
+    if (o["id"].is_number_unsigned() && o["id"].get<std::uint64_t>() > 2'000'000'000u) {
+      throw Error(w + ": 'id' " + o["id"].dump() + " is out of range (|id| <= 2e9)");
+    }
+    if (id > 2'000'000'000 || id < -2'000'000'000) {
+      throw Error(w + ": 'id' " + o["id"].dump() + " is out of range (|id| <= 2e9)");
+    }
+    f.id = static_cast<int>(id);
+  }
+  if (o.contains("position")) f.position = jsonVec3(o, "position", w);
+  if (o.contains("approach")) f.approach = jsonVec3(o, "approach", w);
+  if (o.contains("closing")) f.closing = jsonVec3(o, "closing", w);
+  if (o.contains("axis")) f.axis = jsonVec3(o, "axis", w);
+  if (o.contains("quaternion_wxyz")) {
+    const json& q = o["quaternion_wxyz"];
+    if (!q.is_array() || q.size() != 4 ||
+        !std::all_of(q.begin(), q.end(), [](const json& v) { return v.is_number(); })) {
+      throw Error(w + ": 'quaternion_wxyz' must be an array of 4 numbers [w, x, y, z]");
+    }
+    f.quaternion_wxyz = Eigen::Vector4d(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
+                                        q[3].get<double>());
+  }
+  readNumbers(f, num);
+  if (o.contains("reachable")) {
+    if (!o["reachable"].is_boolean()) throw Error(w + ": 'reachable' must be true or false");
+    f.reachable = o["reachable"].get<bool>();
+  }
+  if (o.contains("source")) {
+    if (!o["source"].is_string()) throw Error(w + ": 'source' must be a string");
+    f.source = o["source"].get<std::string>();
+  }
+  return f;
+}
+
+// The optional 'stats' object: counts >= 0 and a time.
+void readJsonStats(const json& s, const std::string& path, GraspPoolStats& stats) {
+  auto count = [&](const char* key, std::size_t& dst) {
+    if (!s.contains(key)) return;
+    if (!s[key].is_number_unsigned()) {
+      throw Error("grasp pool '" + path + "': stats." + key + " must be a count >= 0");
+    }
+    dst = s[key].get<std::size_t>();
+  };
+  count("sampled", stats.sampled);
+  count("feasible", stats.feasible);
+  count("kept", stats.kept);
+  if (s.contains("time_ms")) {
+    if (!s["time_ms"].is_number()) {
+      throw Error("grasp pool '" + path + "': stats.time_ms must be a number");
+    }
+    stats.time_ms = s["time_ms"].get<double>();
+  }
+}
+
+}  // namespace
+
 GraspPool loadGraspPoolJson(const std::string& path) {
   json j;
   try {
@@ -190,51 +271,7 @@ GraspPool loadGraspPoolJson(const std::string& path) {
     const json& o = j["grasps"][i];
     const std::string w = "grasp pool '" + path + "': grasps[" + std::to_string(i) + "]";
     if (!o.is_object()) throw Error(w + " is not an object");
-    GraspFields f;
-    auto num = [&](const char* key) -> std::optional<double> {
-      if (!o.contains(key)) return std::nullopt;
-      if (!o[key].is_number()) throw Error(w + ": '" + key + "' must be a number");
-      return o[key].get<double>();
-    };
-    if (o.contains("id")) {
-      if (!o["id"].is_number_integer()) throw Error(w + ": 'id' must be an integer");
-      // get<int>() would silently wrap a larger id (4294967297 -> 1) onto another grasp's.
-      const auto id = o["id"].get<std::int64_t>();
-      if (o["id"].is_number_unsigned() && o["id"].get<std::uint64_t>() > 2'000'000'000u) {
-        throw Error(w + ": 'id' " + o["id"].dump() + " is out of range (|id| <= 2e9)");
-      }
-      if (id > 2'000'000'000 || id < -2'000'000'000) {
-        throw Error(w + ": 'id' " + o["id"].dump() + " is out of range (|id| <= 2e9)");
-      }
-      f.id = static_cast<int>(id);
-    }
-    if (o.contains("position")) f.position = jsonVec3(o, "position", w);
-    if (o.contains("approach")) f.approach = jsonVec3(o, "approach", w);
-    if (o.contains("closing")) f.closing = jsonVec3(o, "closing", w);
-    if (o.contains("axis")) f.axis = jsonVec3(o, "axis", w);
-    if (o.contains("quaternion_wxyz")) {
-      const json& q = o["quaternion_wxyz"];
-      if (!q.is_array() || q.size() != 4 ||
-          !std::all_of(q.begin(), q.end(), [](const json& v) { return v.is_number(); })) {
-        throw Error(w + ": 'quaternion_wxyz' must be an array of 4 numbers [w, x, y, z]");
-      }
-      f.quaternion_wxyz = Eigen::Vector4d(q[0].get<double>(), q[1].get<double>(),
-                                          q[2].get<double>(), q[3].get<double>());
-    }
-    f.width = num("width");
-    f.score = num("score");
-    f.antipodal = num("antipodal");
-    f.approach_angle = num("approach_angle_rad");
-    f.config_distance = num("config_distance_rad");
-    f.pad_coverage = num("pad_coverage");
-    if (o.contains("reachable")) {
-      if (!o["reachable"].is_boolean()) throw Error(w + ": 'reachable' must be true or false");
-      f.reachable = o["reachable"].get<bool>();
-    }
-    if (o.contains("source")) {
-      if (!o["source"].is_string()) throw Error(w + ": 'source' must be a string");
-      f.source = o["source"].get<std::string>();
-    }
+    GraspFields f = jsonGrasp(o, w);
     if (f.position) *f.position *= to_metres;
     if (f.width) *f.width *= to_metres;
     pool.grasps.push_back(buildGrasp(f, w));
@@ -242,25 +279,7 @@ GraspPool loadGraspPoolJson(const std::string& path) {
   }
   checkIds(pool.grasps, where);
   pool.stats.kept = pool.grasps.size();
-  if (j.contains("stats") && j["stats"].is_object()) {
-    const json& s = j["stats"];
-    auto count = [&](const char* key, std::size_t& dst) {
-      if (!s.contains(key)) return;
-      if (!s[key].is_number_unsigned()) {
-        throw Error("grasp pool '" + path + "': stats." + key + " must be a count >= 0");
-      }
-      dst = s[key].get<std::size_t>();
-    };
-    count("sampled", pool.stats.sampled);
-    count("feasible", pool.stats.feasible);
-    count("kept", pool.stats.kept);
-    if (s.contains("time_ms")) {
-      if (!s["time_ms"].is_number()) {
-        throw Error("grasp pool '" + path + "': stats.time_ms must be a number");
-      }
-      pool.stats.time_ms = s["time_ms"].get<double>();
-    }
-  }
+  if (j.contains("stats") && j["stats"].is_object()) readJsonStats(j["stats"], path, pool.stats);
   return pool;
 }
 
@@ -334,11 +353,19 @@ void saveGraspPoolCsv(const std::string& path, const GraspPool& pool) {
   if (!out) throw Error("cannot write the grasp pool file '" + path + "'");
 }
 
-GraspPool loadGraspPoolCsv(const std::string& path) {
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::size_t line_no = 0;
+namespace {
+
+// A pool CSV's header: each column's index, and whether the orientation is a quaternion.
+struct CsvHeader {
   std::map<std::string, std::size_t> column;
+  std::size_t size = 0;
+  bool has_q = false;
+};
+
+// Reads the first line that is not blank or a comment as the header and checks it names the
+// columns a grasp needs; throws palpate::Error naming `file` and the line otherwise.
+CsvHeader readCsvHeader(std::istream& in, const std::string& file, std::size_t& line_no) {
+  std::string line;
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++line_no;
@@ -347,8 +374,10 @@ GraspPool loadGraspPoolCsv(const std::string& path) {
     header = splitCsv(line);
     break;
   }
-  const std::string file = "grasp pool '" + path + "'";
   if (header.empty()) throw Error(file + " is empty: expected a header line of column names");
+  CsvHeader h;
+  h.size = header.size();
+  std::map<std::string, std::size_t>& column = h.column;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (!column.emplace(header[i], i).second) {
       throw Error(file + " line " + std::to_string(line_no) + ": column '" + header[i] +
@@ -364,82 +393,92 @@ GraspPool loadGraspPoolCsv(const std::string& path) {
   auto has3 = [&column](const std::string& p) {
     return column.count(p + "_x") && column.count(p + "_y") && column.count(p + "_z");
   };
-  const bool has_q = column.count("quaternion_w") && column.count("quaternion_x") &&
-                     column.count("quaternion_y") && column.count("quaternion_z");
-  if (!(has3("approach") && has3("closing")) && !has_q) {
+  h.has_q = column.count("quaternion_w") && column.count("quaternion_x") &&
+            column.count("quaternion_y") && column.count("quaternion_z");
+  if (!(has3("approach") && has3("closing")) && !h.has_q) {
     throw Error(file +
                 ": the header has no orientation: give approach_x/y/z and closing_x/y/z, "
                 "or quaternion_w/x/y/z");
   }
+  return h;
+}
+
+// One data row's fields (`w` names the file and line in errors).
+GraspFields csvRow(const std::vector<std::string>& cells, const CsvHeader& h,
+                   const std::string& w) {
+  auto cell = [&](const std::string& name) -> const std::string* {
+    const auto it = h.column.find(name);
+    if (it == h.column.end() || cells[it->second].empty()) return nullptr;
+    return &cells[it->second];
+  };
+  auto num = [&](const std::string& name) -> std::optional<double> {
+    const std::string* c = cell(name);
+    if (!c) return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(c->c_str(), &end);
+    if (end == c->c_str() || *end != '\0') {
+      throw Error(w + ": column '" + name + "' has '" + *c + "', not a number");
+    }
+    return v;
+  };
+  auto vec = [&](const std::string& p) -> std::optional<Eigen::Vector3d> {
+    const auto x = num(p + "_x"), y = num(p + "_y"), z = num(p + "_z");
+    if (!x && !y && !z) return std::nullopt;
+    if (!x || !y || !z) throw Error(w + ": '" + p + "' needs all of " + p + "_x/y/z");
+    return Eigen::Vector3d(*x, *y, *z);
+  };
+  GraspFields f;
+  if (const auto id = num("id")) {
+    if (*id != std::floor(*id) || std::abs(*id) > 2e9) {
+      throw Error(w + ": column 'id' has '" + *cell("id") + "', not an integer");
+    }
+    f.id = static_cast<int>(*id);
+  }
+  f.position = vec("position");
+  f.approach = vec("approach");
+  f.closing = vec("closing");
+  f.axis = vec("axis");
+  if (h.has_q) {
+    const auto qw = num("quaternion_w"), qx = num("quaternion_x"), qy = num("quaternion_y"),
+               qz = num("quaternion_z");
+    if (qw && qx && qy && qz) f.quaternion_wxyz = Eigen::Vector4d(*qw, *qx, *qy, *qz);
+  }
+  readNumbers(f, num);
+  if (const std::string* r = cell("reachable")) {
+    std::string v = *r;
+    std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (v == "true" || v == "1" || v == "yes") {
+      f.reachable = true;
+    } else if (v == "false" || v == "0" || v == "no") {
+      f.reachable = false;
+    } else {
+      throw Error(w + ": column 'reachable' has '" + *r + "', not true/false");
+    }
+  }
+  if (const std::string* src = cell("source")) f.source = *src;
+  return f;
+}
+
+}  // namespace
+
+GraspPool loadGraspPoolCsv(const std::string& path) {
+  std::istringstream in(readFile(path));
+  std::size_t line_no = 0;
+  const std::string file = "grasp pool '" + path + "'";
+  const CsvHeader header = readCsvHeader(in, file, line_no);
   GraspPool pool;
   std::vector<std::string> where;
-  while (std::getline(in, line)) {
+  for (std::string line; std::getline(in, line);) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     const std::string w = file + " line " + std::to_string(line_no);
     const std::vector<std::string> cells = splitCsv(line);
-    if (cells.size() != header.size()) {
+    if (cells.size() != header.size) {
       throw Error(w + ": " + std::to_string(cells.size()) + " values for " +
-                  std::to_string(header.size()) + " columns");
+                  std::to_string(header.size) + " columns");
     }
-    auto cell = [&](const std::string& name) -> const std::string* {
-      const auto it = column.find(name);
-      if (it == column.end() || cells[it->second].empty()) return nullptr;
-      return &cells[it->second];
-    };
-    auto num = [&](const std::string& name) -> std::optional<double> {
-      const std::string* c = cell(name);
-      if (!c) return std::nullopt;
-      char* end = nullptr;
-      const double v = std::strtod(c->c_str(), &end);
-      if (end == c->c_str() || *end != '\0') {
-        throw Error(w + ": column '" + name + "' has '" + *c + "', not a number");
-      }
-      return v;
-    };
-    auto vec = [&](const std::string& p) -> std::optional<Eigen::Vector3d> {
-      const auto x = num(p + "_x"), y = num(p + "_y"), z = num(p + "_z");
-      if (!x && !y && !z) return std::nullopt;
-      if (!x || !y || !z) throw Error(w + ": '" + p + "' needs all of " + p + "_x/y/z");
-      return Eigen::Vector3d(*x, *y, *z);
-    };
-    GraspFields f;
-    if (const auto id = num("id")) {
-      if (*id != std::floor(*id) || std::abs(*id) > 2e9) {
-        throw Error(w + ": column 'id' has '" + *cell("id") + "', not an integer");
-      }
-      f.id = static_cast<int>(*id);
-    }
-    f.position = vec("position");
-    f.approach = vec("approach");
-    f.closing = vec("closing");
-    f.axis = vec("axis");
-    if (has_q) {
-      const auto qw = num("quaternion_w"), qx = num("quaternion_x"), qy = num("quaternion_y"),
-                 qz = num("quaternion_z");
-      if (qw && qx && qy && qz) f.quaternion_wxyz = Eigen::Vector4d(*qw, *qx, *qy, *qz);
-    }
-    f.width = num("width");
-    f.score = num("score");
-    f.antipodal = num("antipodal");
-    f.approach_angle = num("approach_angle_rad");
-    f.config_distance = num("config_distance_rad");
-    f.pad_coverage = num("pad_coverage");
-    if (const std::string* r = cell("reachable")) {
-      std::string v = *r;
-      std::transform(v.begin(), v.end(), v.begin(),
-                     [](unsigned char c) { return std::tolower(c); });
-      if (v == "true" || v == "1" || v == "yes") {
-        f.reachable = true;
-      } else if (v == "false" || v == "0" || v == "no") {
-        f.reachable = false;
-      } else {
-        throw Error(w + ": column 'reachable' has '" + *r + "', not true/false");
-      }
-    }
-    if (const std::string* s = cell("source")) f.source = *s;
-    pool.grasps.push_back(buildGrasp(f, w));
+    pool.grasps.push_back(buildGrasp(csvRow(cells, header, w), w));
     where.push_back(w);
   }
   checkIds(pool.grasps, where);

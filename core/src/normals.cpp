@@ -177,12 +177,10 @@ Normals computeNormals(const Cloud& cloud, const NormalParams& params) {
   return computeNormals(cloud, table, params);
 }
 
-Normals computeNormals(const Cloud& cloud, const NeighbourTable& table,
-                       const NormalParams& params) {
-  checkParams(params);
-  Normals out;
-  out.finite_points = detail::checkSurfaceCloud(cloud, "normal estimation");
-  const std::size_t n = cloud.size();
+namespace {
+
+// With k nearest neighbours: the table holds at least k ranked neighbours of every point.
+void checkTableFits(const NeighbourTable& table, std::size_t n, const NormalParams& params) {
   if (params.radius <= 0.0 &&
       (table.k < params.k || table.size() != n ||
        (params.k != table.k && params.k != table.inner && table.inner != table.k))) {
@@ -191,23 +189,36 @@ Normals computeNormals(const Cloud& cloud, const NeighbourTable& table,
                 " points, but k = " + std::to_string(params.k) + " for " + std::to_string(n) +
                 " points is needed; build it with nearestNeighbours(cloud, k)");
   }
+}
+
+// use_cloud_normals: the cloud has at least one finite normal.
+void requireCloudNormals(const Cloud& cloud) {
+  std::size_t usable = 0;
+  for (const auto& p : cloud)
+    if (isFinitePoint(p) && p.getNormalVector3fMap().allFinite() &&
+        p.getNormalVector3fMap().norm() > 0.5f)
+      ++usable;
+  if (usable == 0) {
+    throw Error(
+        "normal estimation: use_cloud_normals is set but the cloud has no finite "
+        "normal; estimate them instead (use_cloud_normals = false) or load a file "
+        "with normal_x/y/z fields");
+  }
+}
+
+}  // namespace
+
+Normals computeNormals(const Cloud& cloud, const NeighbourTable& table,
+                       const NormalParams& params) {
+  checkParams(params);
+  Normals out;
+  out.finite_points = detail::checkSurfaceCloud(cloud, "normal estimation");
+  const std::size_t n = cloud.size();
+  checkTableFits(table, n, params);
   out.centroid = finiteCentroid(cloud);
   out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
   out.curvature.assign(n, kNaN);
-
-  if (params.use_cloud_normals) {
-    std::size_t usable = 0;
-    for (const auto& p : cloud)
-      if (isFinitePoint(p) && p.getNormalVector3fMap().allFinite() &&
-          p.getNormalVector3fMap().norm() > 0.5f)
-        ++usable;
-    if (usable == 0) {
-      throw Error(
-          "normal estimation: use_cloud_normals is set but the cloud has no finite "
-          "normal; estimate them instead (use_cloud_normals = false) or load a file "
-          "with normal_x/y/z fields");
-    }
-  }
+  if (params.use_cloud_normals) requireCloudNormals(cloud);
 
   pcl::KdTreeFLANN<PointT> tree(true);
   if (params.radius > 0.0) {

@@ -48,8 +48,8 @@ void checkParams(const SaliencyParams& p) {
 void fillValues(const Cloud& cloud, const SaliencyParams& params, SaliencyMap& map,
                 const std::vector<int>* sources = nullptr) {
   const std::size_t n = cloud.size();
-  map.salient_points = static_cast<std::size_t>(std::count_if(
-      map.salient.begin(), map.salient.end(), [](std::uint8_t f) { return f != 0; }));
+  map.salient_points = static_cast<std::size_t>(
+      std::count_if(map.salient.begin(), map.salient.end(), [](std::uint8_t f) { return f != 0; }));
   map.saliency.assign(n, 0.0f);
   if (map.salient_points == 0) return;
   std::vector<int> salient_idx;
@@ -136,6 +136,97 @@ SaliencyMap carryBack(SaliencyMap map, const detail::Thinning& t, const Cloud& c
   return map;
 }
 
+void checkNeighbourCounts(const SaliencyParams& params) {
+  if (params.normals.k < 3 || params.normals.k > 200) {
+    throw Error("saliency: normals.k = " + std::to_string(params.normals.k) +
+                " must be in [3, 200]; the paper uses 50");
+  }
+  if (params.regions.k < 3 || params.regions.k > 200) {
+    throw Error("saliency: regions.k = " + std::to_string(params.regions.k) +
+                " must be in [3, 200]; the paper uses 30");
+  }
+}
+
+// The supervoxels of the large regions (docs/method.md "Supervoxels"), their region ids those of
+// map.regions.
+Supervoxels supervoxelsOfLargeRegions(const Cloud& cloud, const SaliencyMap& map,
+                                      const SaliencyParams& params) {
+  std::vector<std::vector<int>> large;
+  std::vector<int> large_id;
+  for (std::size_t r = 0; r < map.regions.regions.size(); ++r) {
+    if (!map.regions.regions[r].large) continue;
+    large.push_back(map.regions.regions[r].indices);
+    large_id.push_back(static_cast<int>(r));
+  }
+  Supervoxels sv = computeSupervoxels(cloud, map.normals.normal, large, map.normals.centroid,
+                                      params.supervoxels);
+  for (Voxel& v : sv.voxels) v.region = large_id[v.region];
+  for (Supervoxel& s : sv.supervoxels) s.region = large_id[s.region];
+  return sv;
+}
+
+// Combined labelling: a small region's id, or the number of regions plus the supervoxel's for a
+// point of a large region; -1 for an edge point.
+std::vector<int> combinedLabels(const SaliencyMap& map, std::size_t n) {
+  const int nregions = static_cast<int>(map.regions.regions.size());
+  std::vector<int> labels(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int r = map.regions.labels[i];
+    if (r < 0) continue;
+    if (!map.regions.regions[r].large) {
+      labels[i] = r;
+    } else {
+      const int s = map.supervoxels.point_supervoxel[i];
+      PALPATE_CHECK(s >= 0, "point " << i << " of large region " << r << " has no supervoxel");
+      labels[i] = nregions + s;
+    }
+  }
+  return labels;
+}
+
+// Interconnections (docs/method.md "Saliency map"): a point is salient when it is an edge point
+// or one of its interconnection_k nearest others within the radius carries another label. The
+// label compared: supervoxels, or their whole region when supervoxel boundaries are not counted.
+std::vector<std::uint8_t> interconnections(const Cloud& cloud, const NeighbourTable& table,
+                                           const SaliencyMap& map, const SaliencyParams& params) {
+  const std::size_t n = cloud.size();
+  std::vector<int> compare(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    compare[i] = params.supervoxel_interconnections ? map.labels[i] : map.regions.labels[i];
+  const float r2 =
+      static_cast<float>(params.interconnection_radius * params.interconnection_radius);
+  std::vector<std::uint8_t> salient(n, 0);
+  const long long nn = static_cast<long long>(n);
+#pragma omp parallel for schedule(static)
+  for (long long li = 0; li < nn; ++li) {
+    const std::size_t i = static_cast<std::size_t>(li);
+    if (!isFinitePoint(cloud[i])) continue;
+    const int own = compare[i];
+    if (own < 0) {
+      salient[i] = 1;  // edge point
+      continue;
+    }
+    // The interconnection_k nearest others within the radius (rows are unsorted: rank them).
+    const int* row = table.row(i);
+    const float* d2 = table.rowDists(i);
+    int nearer = 0;  // neighbours of another label, each with its rank among the row
+    for (int j = 1; j < table.k && !salient[i]; ++j) {
+      if (row[j] < 0 || d2[j] > r2) continue;
+      const int other = compare[row[j]];
+      if (other < 0 || other == own) continue;
+      // Rank of row[j]: others strictly closer (ties by index), as the exact k-nearest order.
+      nearer = 0;
+      for (int m = 1;
+           params.interconnection_k > 0 && m < table.k && nearer < params.interconnection_k; ++m) {
+        if (row[m] < 0 || m == j) continue;
+        if (d2[m] < d2[j] || (d2[m] == d2[j] && row[m] < row[j])) ++nearer;
+      }
+      if (params.interconnection_k == 0 || nearer < params.interconnection_k) salient[i] = 1;
+    }
+  }
+  return salient;
+}
+
 // The stages of docs/method.md on every point of `cloud` (params checked by the caller).
 // `checked_finite`: the finite points of a cloud the caller has already passed through
 // detail::checkSurfaceCloud; otherwise it is checked here.
@@ -146,21 +237,13 @@ SaliencyMap computeAtFullDensity(const Cloud& cloud, const SaliencyParams& param
   map.points = cloud.size();
   map.finite_points =
       checked_finite ? *checked_finite : detail::checkSurfaceCloud(cloud, "saliency");
-  const std::size_t n = cloud.size();
 
   // One k-nearest table serves normals (k = 50), region growing (its first 30) and the
   // interconnection test.
   auto t = Clock::now();
   const int table_k = std::max({params.normals.radius > 0.0 ? 0 : params.normals.k,
                                 params.regions.k, params.interconnection_k + 1});
-  if (params.normals.k < 3 || params.normals.k > 200) {
-    throw Error("saliency: normals.k = " + std::to_string(params.normals.k) +
-                " must be in [3, 200]; the paper uses 50");
-  }
-  if (params.regions.k < 3 || params.regions.k > 200) {
-    throw Error("saliency: regions.k = " + std::to_string(params.regions.k) +
-                " must be in [3, 200]; the paper uses 30");
-  }
+  checkNeighbourCounts(params);
   const NeighbourTable table = nearestNeighbours(cloud, table_k, params.regions.k);
   map.timings.neighbours = msSince(t);
 
@@ -172,72 +255,15 @@ SaliencyMap computeAtFullDensity(const Cloud& cloud, const SaliencyParams& param
   map.timings.regions = map.regions.grow_ms;
   map.timings.areas = map.regions.area_ms;
 
-  std::vector<std::vector<int>> large;
-  std::vector<int> large_id;
-  for (std::size_t r = 0; r < map.regions.regions.size(); ++r) {
-    if (!map.regions.regions[r].large) continue;
-    large.push_back(map.regions.regions[r].indices);
-    large_id.push_back(static_cast<int>(r));
-  }
-  map.supervoxels = computeSupervoxels(cloud, map.normals.normal, large, map.normals.centroid,
-                                       params.supervoxels);
-  for (Voxel& v : map.supervoxels.voxels) v.region = large_id[v.region];
-  for (Supervoxel& s : map.supervoxels.supervoxels) s.region = large_id[s.region];
+  map.supervoxels = supervoxelsOfLargeRegions(cloud, map, params);
   map.timings.voxels = map.supervoxels.voxels_ms;
   map.timings.fpfh = map.supervoxels.fpfh_ms;
   map.timings.supervoxels = map.supervoxels.clustering_ms;
 
   // Combined labelling, interconnections and the value map.
   t = Clock::now();
-  const int nregions = static_cast<int>(map.regions.regions.size());
-  map.labels.assign(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int r = map.regions.labels[i];
-    if (r < 0) continue;
-    if (!map.regions.regions[r].large) {
-      map.labels[i] = r;
-    } else {
-      const int s = map.supervoxels.point_supervoxel[i];
-      PALPATE_CHECK(s >= 0, "point " << i << " of large region " << r << " has no supervoxel");
-      map.labels[i] = nregions + s;
-    }
-  }
-  // The label compared at interconnections: supervoxels, or their whole region when supervoxel
-  // boundaries are not counted.
-  std::vector<int> compare(n, -1);
-  for (std::size_t i = 0; i < n; ++i)
-    compare[i] = params.supervoxel_interconnections ? map.labels[i] : map.regions.labels[i];
-  const float r2 =
-      static_cast<float>(params.interconnection_radius * params.interconnection_radius);
-  map.salient.assign(n, 0);
-  const long long nn = static_cast<long long>(n);
-#pragma omp parallel for schedule(static)
-  for (long long li = 0; li < nn; ++li) {
-    const std::size_t i = static_cast<std::size_t>(li);
-    if (!isFinitePoint(cloud[i])) continue;
-    const int own = compare[i];
-    if (own < 0) {
-      map.salient[i] = 1;  // edge point
-      continue;
-    }
-    // The interconnection_k nearest others within the radius (rows are unsorted: rank them).
-    const int* row = table.row(i);
-    const float* d2 = table.rowDists(i);
-    int nearer = 0;  // neighbours of another label, each with its rank among the row
-    for (int j = 1; j < table.k && !map.salient[i]; ++j) {
-      if (row[j] < 0 || d2[j] > r2) continue;
-      const int other = compare[row[j]];
-      if (other < 0 || other == own) continue;
-      // Rank of row[j]: others strictly closer (ties by index), as the exact k-nearest order.
-      nearer = 0;
-      for (int m = 1;
-           params.interconnection_k > 0 && m < table.k && nearer < params.interconnection_k; ++m) {
-        if (row[m] < 0 || m == j) continue;
-        if (d2[m] < d2[j] || (d2[m] == d2[j] && row[m] < row[j])) ++nearer;
-      }
-      if (params.interconnection_k == 0 || nearer < params.interconnection_k) map.salient[i] = 1;
-    }
-  }
+  map.labels = combinedLabels(map, cloud.size());
+  map.salient = interconnections(cloud, table, map, params);
   fillValues(cloud, params, map);
   map.timings.saliency = msSince(t);
   map.computed_points = map.finite_points;

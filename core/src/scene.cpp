@@ -7,19 +7,19 @@
 #include <numeric>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
-#include <nlohmann/json.hpp>
-#include <pcl/common/point_tests.h>
+#include <pcl/ModelCoefficients.h>
 #include <pcl/common/centroid.h>
+#include <pcl/common/point_tests.h>
 #include <pcl/common/transforms.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/ModelCoefficients.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/convex_hull.h>
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
 
 #include "convexity_segmentation.h"
 #include "palpate/core/error.h"
@@ -152,7 +152,8 @@ Pose levelFromPlane(const Eigen::Vector4d& plane_cam, const Eigen::Vector3d& ori
 }  // namespace
 
 Pose poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
-  if (!xyz.allFinite() || !rpy.allFinite()) throw Error("pose: x, y, z, roll, pitch, yaw must be finite");
+  if (!xyz.allFinite() || !rpy.allFinite())
+    throw Error("pose: x, y, z, roll, pitch, yaw must be finite");
   Pose pose = Pose::Identity();
   pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
@@ -162,9 +163,12 @@ Pose poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
   return pose;
 }
 
-Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
-  checkParams(params);
-  Scene scene;
+namespace {
+
+// The indices of the finite points within max_depth; throws palpate::Error when none is. Sets
+// scene.finite_points.
+std::vector<int> finiteWithinDepth(const Cloud& camera_cloud, const ScenePrep& params,
+                                   Scene& scene) {
   std::vector<int> finite;
   finite.reserve(camera_cloud.size());
   for (std::size_t i = 0; i < camera_cloud.size(); ++i) {
@@ -176,9 +180,9 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
                                 [&](int i) { return camera_cloud[i].z > params.max_depth; }),
                  finite.end());
     if (finite.empty() && scene.finite_points > 0) {
-      throw Error("scene: every point is farther than max_depth = " +
-                  std::to_string(params.max_depth) +
-                  " m from the camera; raise it (--max-depth) or check the units");
+      throw Error(
+          "scene: every point is farther than max_depth = " + std::to_string(params.max_depth) +
+          " m from the camera; raise it (--max-depth) or check the units");
     }
   }
   if (camera_cloud.empty()) throw Error("scene: the cloud is empty; capture or load a scene first");
@@ -186,112 +190,95 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
     throw Error("scene: none of the " + std::to_string(camera_cloud.size()) +
                 " points is finite (an empty capture?)");
   }
-  if (params.base_from_camera) validatePose(*params.base_from_camera, "camera pose");
+  return finite;
+}
 
-  auto t0 = Clock::now();
-  // Work frame for RANSAC: the base frame when the pose is known, else the camera frame.
-  const Pose work_from_camera = params.base_from_camera.value_or(Pose::Identity());
+// The table plane in the work frame (the points `xyz`), its normal towards the camera (the camera
+// sits above the table).
+PlaneFit tablePlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& xyz, const ScenePrep& params,
+                    const Pose& work_from_camera) {
   const std::optional<Eigen::Vector3d> up =
       params.base_from_camera ? std::optional<Eigen::Vector3d>(Eigen::Vector3d::UnitZ())
                               : params.camera_up;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  xyz->reserve(finite.size());
-  const Eigen::Affine3f wf = work_from_camera.cast<float>();
-  for (int i : finite) {
-    pcl::PointXYZ q;
-    q.getVector3fMap() = wf * camera_cloud[i].getVector3fMap();
-    xyz->push_back(q);
-  }
   PlaneFit plane = fitTablePlane(xyz, params, up);
-  // Orient the normal towards the camera (the camera sits above the table).
   const Eigen::Vector3d camera_in_work = work_from_camera.translation();
   if (plane.coefficients.head<3>().dot(camera_in_work) + plane.coefficients[3] < 0) {
     plane.coefficients = -plane.coefficients;
   }
-  scene.timings.plane_ms = msSince(t0);
+  return plane;
+}
 
-  // Crop: above the table, within height limits, above the table's convex hull.
-  t0 = Clock::now();
-  auto height = [&](const pcl::PointXYZ& q) {
-    return plane.coefficients.head<3>().dot(q.getVector3fMap().cast<double>()) +
-           plane.coefficients[3];
-  };
-  std::vector<int> above;  // indices into xyz / finite
+double heightOver(const PlaneFit& plane, const pcl::PointXYZ& q) {
+  return plane.coefficients.head<3>().dot(q.getVector3fMap().cast<double>()) +
+         plane.coefficients[3];
+}
+
+// Crop: the points (indices into xyz) above the table within the height limits and, with
+// crop_to_table, above the table's convex hull. Counts scene.table_inliers.
+std::vector<int> cropAboveTable(const pcl::PointCloud<pcl::PointXYZ>::Ptr& xyz,
+                                const PlaneFit& plane, const ScenePrep& params,
+                                const Eigen::Vector3d& camera_in_work, Scene& scene) {
+  std::vector<int> above;
   for (std::size_t k = 0; k < xyz->size(); ++k) {
-    const double h = height((*xyz)[k]);
+    const double h = heightOver(plane, (*xyz)[k]);
     if (h > params.min_height && h < params.max_height) above.push_back(static_cast<int>(k));
     if (std::abs(h) < params.plane_distance) ++scene.table_inliers;
   }
-  if (params.crop_to_table && plane.inliers_sparse->size() >= 3 && !above.empty()) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr projected(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const auto& q : plane.inliers_sparse->points) {
-      pcl::PointXYZ r;
-      r.getVector3fMap() =
-          q.getVector3fMap() - static_cast<float>(height(q)) *
-                                   plane.coefficients.head<3>().cast<float>();
-      projected->push_back(r);
-    }
-    pcl::ConvexHull<pcl::PointXYZ> hull;
-    hull.setInputCloud(projected);
-    hull.setDimension(2);
-    pcl::PointCloud<pcl::PointXYZ>::Ptr hull_points(new pcl::PointCloud<pcl::PointXYZ>);
-    hull.reconstruct(*hull_points);
-    if (hull_points->size() >= 3) {
-      pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
-      prism.setInputCloud(xyz);
-      pcl::IndicesPtr candidates(new std::vector<int>(above.begin(), above.end()));
-      prism.setIndices(candidates);
-      prism.setInputPlanarHull(hull_points);
-      prism.setHeightLimits(params.min_height, params.max_height);
-      prism.setViewPoint(camera_in_work.x(), camera_in_work.y(), camera_in_work.z());
-      pcl::PointIndices inside;
-      prism.segment(inside);
-      above.assign(inside.indices.begin(), inside.indices.end());
-      std::sort(above.begin(), above.end());
-    }
+  if (!params.crop_to_table || plane.inliers_sparse->size() < 3 || above.empty()) return above;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr projected(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& q : plane.inliers_sparse->points) {
+    pcl::PointXYZ r;
+    r.getVector3fMap() = q.getVector3fMap() - static_cast<float>(heightOver(plane, q)) *
+                                                  plane.coefficients.head<3>().cast<float>();
+    projected->push_back(r);
   }
-  scene.above_table = above.size();
+  pcl::ConvexHull<pcl::PointXYZ> hull;
+  hull.setInputCloud(projected);
+  hull.setDimension(2);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr hull_points(new pcl::PointCloud<pcl::PointXYZ>);
+  hull.reconstruct(*hull_points);
+  if (hull_points->size() < 3) return above;
+  pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
+  prism.setInputCloud(xyz);
+  pcl::IndicesPtr candidates(new std::vector<int>(above.begin(), above.end()));
+  prism.setIndices(candidates);
+  prism.setInputPlanarHull(hull_points);
+  prism.setHeightLimits(params.min_height, params.max_height);
+  prism.setViewPoint(camera_in_work.x(), camera_in_work.y(), camera_in_work.z());
+  pcl::PointIndices inside;
+  prism.segment(inside);
+  above.assign(inside.indices.begin(), inside.indices.end());
+  std::sort(above.begin(), above.end());
+  return above;
+}
 
-  // The base frame and the levelled cloud.
+// The base frame (the given camera pose, or one levelled on the table with its origin under the
+// cropped points) and the table plane in it.
+void baseFrame(const pcl::PointCloud<pcl::PointXYZ>& xyz, const PlaneFit& plane,
+               const std::vector<int>& above, const ScenePrep& params, Scene& scene) {
   if (params.base_from_camera) {
     scene.base_from_camera = *params.base_from_camera;
     scene.table_plane = plane.coefficients;
+    return;
+  }
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  if (!above.empty()) {
+    for (int k : above) origin += xyz[k].getVector3fMap().cast<double>();
+    origin /= static_cast<double>(above.size());
   } else {
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    if (!above.empty()) {
-      for (int k : above) origin += (*xyz)[k].getVector3fMap().cast<double>();
-      origin /= static_cast<double>(above.size());
-    } else {
-      for (const auto& q : plane.inliers_sparse->points) origin += q.getVector3fMap().cast<double>();
-      origin /= static_cast<double>(plane.inliers_sparse->size());
-    }
-    scene.base_from_camera = levelFromPlane(plane.coefficients, origin);
-    scene.table_plane = Eigen::Vector4d(0, 0, 1, 0);
+    for (const auto& q : plane.inliers_sparse->points) origin += q.getVector3fMap().cast<double>();
+    origin /= static_cast<double>(plane.inliers_sparse->size());
   }
-  scene.levelled = std::make_shared<Cloud>();
-  pcl::transformPointCloudWithNormals(camera_cloud, *scene.levelled,
-                                      scene.base_from_camera.matrix().cast<float>(), true);
-  scene.timings.crop_ms = msSince(t0);
+  scene.base_from_camera = levelFromPlane(plane.coefficients, origin);
+  scene.table_plane = Eigen::Vector4d(0, 0, 1, 0);
+}
 
-  // Statistical outlier removal on the cropped points only (cheap: objects, not the room).
-  t0 = Clock::now();
-  CloudPtr candidates(new Cloud);
-  candidates->reserve(above.size());
-  std::vector<int> candidate_source;  // index into camera_cloud
-  candidate_source.reserve(above.size());
-  for (int k : above) {
-    candidates->push_back((*scene.levelled)[finite[k]]);
-    candidate_source.push_back(finite[k]);
-  }
-  const std::vector<int> kept =
-      detail::removeStatisticalOutliers(candidates, params.sor_k, params.sor_stddev);
-  scene.after_outliers = kept.size();
-  scene.timings.outliers_ms = msSince(t0);
-
-  // Euclidean clustering; clusters must rest on the table. The test runs before the convexity cut:
-  // an object seen behind another one has its foot hidden, and its segment starts high above the
-  // table.
-  t0 = Clock::now();
+// Euclidean clusters of the kept candidates that rest on the table. The test runs before the
+// convexity cut: an object seen behind another one has its foot hidden, and its segment starts
+// high above the table. Counts scene.floating_clusters and scene.clusters.
+std::vector<std::vector<int>> restingClusters(const CloudPtr& candidates,
+                                              const std::vector<int>& kept, const ScenePrep& params,
+                                              Scene& scene) {
   auto clusters = detail::euclideanClusters(candidates, kept, params.cluster_tolerance,
                                             params.min_cluster_points, params.max_cluster_points);
   const Eigen::Vector4d table = scene.table_plane;
@@ -308,56 +295,63 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
   clusters.erase(std::remove_if(clusters.begin(), clusters.end(), floating), clusters.end());
   scene.floating_clusters = found - clusters.size();
   scene.clusters = clusters.size();
-  scene.timings.clustering_ms = msSince(t0);
+  return clusters;
+}
 
-  if (params.segmentation == ScenePrep::Segmentation::kConvexity) {
-    t0 = Clock::now();
-    detail::ConvexityParams convexity;
-    convexity.voxel = params.convexity_voxel;
-    convexity.seed = params.convexity_seed;
-    convexity.tolerance_deg = params.convexity_tolerance_deg;
-    convexity.sanity_check = params.convexity_sanity_check;
-    convexity.min_points = params.min_cluster_points;
-    convexity.min_supervoxels = params.convexity_min_supervoxels;
-    convexity.max_concave_curvature = params.convexity_inside_curvature;
-    convexity.support_height = params.min_height + kSupportMargin;
-    convexity.table = scene.table_plane;
-    convexity.camera_from_points = scene.base_from_camera.inverse();
-    std::vector<std::vector<int>> segments;
-    for (const auto& cluster : clusters) {
-      for (auto& segment : detail::convexSegments(candidates, cluster, convexity)) {
-        // A small segment that had no neighbour to join is no object, as a small cluster is not.
-        if (static_cast<int>(segment.size()) >= params.min_cluster_points) {
-          segments.push_back(std::move(segment));
-        }
+// The convexity cut (docs/method.md "Preprocessing"): each cluster split into its convex
+// segments; segments under min_cluster_points dropped; largest first.
+std::vector<std::vector<int>> convexityCut(const CloudPtr& candidates,
+                                           const std::vector<std::vector<int>>& clusters,
+                                           const ScenePrep& params, const Scene& scene) {
+  detail::ConvexityParams convexity;
+  convexity.voxel = params.convexity_voxel;
+  convexity.seed = params.convexity_seed;
+  convexity.tolerance_deg = params.convexity_tolerance_deg;
+  convexity.sanity_check = params.convexity_sanity_check;
+  convexity.min_points = params.min_cluster_points;
+  convexity.min_supervoxels = params.convexity_min_supervoxels;
+  convexity.max_concave_curvature = params.convexity_inside_curvature;
+  convexity.support_height = params.min_height + kSupportMargin;
+  convexity.table = scene.table_plane;
+  convexity.camera_from_points = scene.base_from_camera.inverse();
+  std::vector<std::vector<int>> segments;
+  for (const auto& cluster : clusters) {
+    for (auto& segment : detail::convexSegments(candidates, cluster, convexity)) {
+      // A small segment that had no neighbour to join is no object, as a small cluster is not.
+      if (static_cast<int>(segment.size()) >= params.min_cluster_points) {
+        segments.push_back(std::move(segment));
       }
     }
-    detail::sortBySize(segments);
-    clusters = std::move(segments);
-    scene.timings.convexity_ms = msSince(t0);
   }
+  detail::sortBySize(segments);
+  return segments;
+}
 
-  for (const auto& cluster : clusters) {
-    SceneObject obj;
-    obj.index = static_cast<int>(scene.objects.size());
-    obj.cloud = std::make_shared<Cloud>();
-    obj.cloud->reserve(cluster.size());
-    obj.min = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
-    obj.max = -obj.min;
-    for (int k : cluster) {
-      const PointT& q = (*candidates)[k];
-      obj.indices.push_back(candidate_source[k]);
-      obj.cloud->push_back(q);
-      const Eigen::Vector3d v = q.getVector3fMap().cast<double>();
-      obj.centroid += v;
-      obj.min = obj.min.cwiseMin(v);
-      obj.max = obj.max.cwiseMax(v);
-    }
-    obj.centroid /= static_cast<double>(obj.indices.size());
-    scene.objects.push_back(std::move(obj));
+// One object per cluster: its points, their indices in the camera cloud, centroid and bounds.
+SceneObject sceneObject(const Cloud& candidates, const std::vector<int>& candidate_source,
+                        const std::vector<int>& cluster, int index) {
+  SceneObject obj;
+  obj.index = index;
+  obj.cloud = std::make_shared<Cloud>();
+  obj.cloud->reserve(cluster.size());
+  obj.min = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
+  obj.max = -obj.min;
+  for (int k : cluster) {
+    const PointT& q = candidates[k];
+    obj.indices.push_back(candidate_source[k]);
+    obj.cloud->push_back(q);
+    const Eigen::Vector3d v = q.getVector3fMap().cast<double>();
+    obj.centroid += v;
+    obj.min = obj.min.cwiseMin(v);
+    obj.max = obj.max.cwiseMax(v);
   }
+  obj.centroid /= static_cast<double>(obj.indices.size());
+  return obj;
+}
 
-  // The object of interest.
+// The object of interest: the one asked for by index, else the one nearest the seed point, else
+// the largest. Throws palpate::Error for an index out of range or a seed that is not finite.
+void chooseObjectOfInterest(const ScenePrep& params, Scene& scene) {
   if (params.object_index) {
     const int n = static_cast<int>(scene.objects.size());
     if (*params.object_index < 0 || *params.object_index >= n) {
@@ -381,6 +375,68 @@ Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
   } else if (!scene.objects.empty()) {
     scene.object_of_interest = 0;
   }
+}
+
+}  // namespace
+
+Scene prepareScene(const Cloud& camera_cloud, const ScenePrep& params) {
+  checkParams(params);
+  Scene scene;
+  const std::vector<int> finite = finiteWithinDepth(camera_cloud, params, scene);
+  if (params.base_from_camera) validatePose(*params.base_from_camera, "camera pose");
+
+  auto t0 = Clock::now();
+  // Work frame for RANSAC: the base frame when the pose is known, else the camera frame.
+  const Pose work_from_camera = params.base_from_camera.value_or(Pose::Identity());
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  xyz->reserve(finite.size());
+  const Eigen::Affine3f wf = work_from_camera.cast<float>();
+  for (int i : finite) {
+    pcl::PointXYZ q;
+    q.getVector3fMap() = wf * camera_cloud[i].getVector3fMap();
+    xyz->push_back(q);
+  }
+  const PlaneFit plane = tablePlane(xyz, params, work_from_camera);
+  scene.timings.plane_ms = msSince(t0);
+
+  t0 = Clock::now();
+  const std::vector<int> above =  // indices into xyz / finite
+      cropAboveTable(xyz, plane, params, work_from_camera.translation(), scene);
+  scene.above_table = above.size();
+  baseFrame(*xyz, plane, above, params, scene);
+  scene.levelled = std::make_shared<Cloud>();
+  pcl::transformPointCloudWithNormals(camera_cloud, *scene.levelled,
+                                      scene.base_from_camera.matrix().cast<float>(), true);
+  scene.timings.crop_ms = msSince(t0);
+
+  // Statistical outlier removal on the cropped points only (cheap: objects, not the room).
+  t0 = Clock::now();
+  CloudPtr candidates(new Cloud);
+  candidates->reserve(above.size());
+  std::vector<int> candidate_source;  // index into camera_cloud
+  candidate_source.reserve(above.size());
+  for (int k : above) {
+    candidates->push_back((*scene.levelled)[finite[k]]);
+    candidate_source.push_back(finite[k]);
+  }
+  const std::vector<int> kept =
+      detail::removeStatisticalOutliers(candidates, params.sor_k, params.sor_stddev);
+  scene.after_outliers = kept.size();
+  scene.timings.outliers_ms = msSince(t0);
+
+  t0 = Clock::now();
+  auto clusters = restingClusters(candidates, kept, params, scene);
+  scene.timings.clustering_ms = msSince(t0);
+  if (params.segmentation == ScenePrep::Segmentation::kConvexity) {
+    t0 = Clock::now();
+    clusters = convexityCut(candidates, clusters, params, scene);
+    scene.timings.convexity_ms = msSince(t0);
+  }
+  for (const auto& cluster : clusters) {
+    scene.objects.push_back(sceneObject(*candidates, candidate_source, cluster,
+                                        static_cast<int>(scene.objects.size())));
+  }
+  chooseObjectOfInterest(params, scene);
   return scene;
 }
 

@@ -89,10 +89,10 @@ double estimateSurfaceArea(const Cloud& cloud, const std::vector<int>& indices,
   return area;
 }
 
-SmoothRegions computeSmoothRegions(const Cloud& cloud, const Normals& normals,
-                                   const NeighbourTable& table, const RegionParams& params) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
+namespace {
+
+void checkInputs(const Cloud& cloud, const Normals& normals, const NeighbourTable& table,
+                 const RegionParams& params) {
   const std::size_t n = cloud.size();
   if (normals.normal.size() != n || normals.curvature.size() != n || table.size() != n) {
     throw Error("region growing: cloud (" + std::to_string(n) + " points), normals (" +
@@ -106,9 +106,16 @@ SmoothRegions computeSmoothRegions(const Cloud& cloud, const Normals& normals,
                 std::to_string(table.inner) + " entries but k = " + std::to_string(params.k) +
                 " is asked; build it with nearestNeighbours(cloud, k_max, k)");
   }
+}
+
+// Region growing as PCL's smooth mode: seeds in ascending curvature, a neighbour joins when its
+// normal is within the smoothness angle of the current point's, and grows on when its curvature
+// is under the threshold. Every segment, in seed order.
+std::vector<std::vector<int>> growSegments(const Normals& normals, const NeighbourTable& table,
+                                           const RegionParams& params) {
+  const std::size_t n = normals.normal.size();
   const float cos_threshold = static_cast<float>(std::cos(params.smoothness_angle));
   const float curv_threshold = static_cast<float>(params.curvature_threshold);
-
   // Seeds in ascending curvature; ties by index so the result never depends on sort internals.
   std::vector<int> order;
   order.reserve(n);
@@ -144,8 +151,13 @@ SmoothRegions computeSmoothRegions(const Cloud& cloud, const Normals& normals,
     }
     segments.push_back(std::move(members));
   }
+  return segments;
+}
 
-  // Keep segments of at least min_points, largest first (ties by smallest point index).
+// The regions: segments of at least min_points, largest first (ties by smallest point index),
+// each ascending; each point's region in labels.
+void keepRegions(std::vector<std::vector<int>> segments, const RegionParams& params, std::size_t n,
+                 SmoothRegions& out) {
   std::vector<int> kept;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     if (static_cast<int>(segments[s].size()) >= params.min_points) {
@@ -157,14 +169,26 @@ SmoothRegions computeSmoothRegions(const Cloud& cloud, const Normals& normals,
     if (segments[a].size() != segments[b].size()) return segments[a].size() > segments[b].size();
     return segments[a].front() < segments[b].front();
   });
-
-  SmoothRegions out;
   out.labels.assign(n, -1);
   out.regions.resize(kept.size());
   for (std::size_t r = 0; r < kept.size(); ++r) {
     out.regions[r].indices = std::move(segments[kept[r]]);
     for (int i : out.regions[r].indices) out.labels[i] = static_cast<int>(r);
   }
+}
+
+}  // namespace
+
+SmoothRegions computeSmoothRegions(const Cloud& cloud, const Normals& normals,
+                                   const NeighbourTable& table, const RegionParams& params) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const std::size_t n = cloud.size();
+  checkInputs(cloud, normals, table, params);
+  SmoothRegions out;
+  keepRegions(growSegments(normals, table, params), params, n, out);
+
+  // Each region's area against the tactile patch (docs/method.md "Region area vs tactile patch").
   const auto t1 = Clock::now();
   const long long nr = static_cast<long long>(out.regions.size());
   detail::ParallelFailure failure;  // docs/architecture.md, "Exceptions and OpenMP regions"

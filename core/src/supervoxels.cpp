@@ -125,20 +125,34 @@ VoxelFeature meanFeature(const std::vector<Voxel>& voxels, const std::vector<int
   return f;
 }
 
-// Flow-constrained clustering of one region's voxels [base, base + count). Returns the members
-// (local indices, ascending) of each supervoxel, in seed order.
-std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, int base, int count,
-                                            const SupervoxelParams& p,
-                                            const detail::DistanceWeights& w) {
-  auto adj = [&](int v) -> const std::vector<int>& { return voxels[base + v].neighbours; };
-  auto feat = [&](int v) -> const VoxelFeature& { return voxels[base + v].feature; };
+// One region's voxels [base, base + count) as the clustering sees them (local indices).
+struct RegionVoxels {
+  const std::vector<Voxel>& voxels;
+  int base = 0, count = 0;
+  const std::vector<int>& adj(int v) const { return voxels[base + v].neighbours; }
+  const VoxelFeature& feat(int v) const { return voxels[base + v].feature; }
+  VoxelFeature mean(const std::vector<int>& members) const {
+    return meanFeature(voxels, members, base);
+  }
+};
 
-  // Seeds at least S_dist apart (a Poisson-disk sample of the voxel centroids). A fixed 3-D grid of
-  // S_dist cells, as PCL's, seeds a tilted surface about 40% more densely than an axis-aligned one
-  // (it crosses more cells); spacing the seeds on the surface keeps the count proportional to the
-  // area in any pose.
+// The clustering between its steps: each supervoxel's seed, centre and members, each voxel's
+// owner (-1: none yet) and its distance in D to the owner's centre.
+struct RegionClustering {
+  std::vector<int> seeds;
+  std::vector<VoxelFeature> centre;
+  std::vector<std::vector<int>> members;
+  std::vector<int> owner;
+  std::vector<float> best;
+};
+
+// Seeds at least S_dist apart (a Poisson-disk sample of the voxel centroids). A fixed 3-D grid of
+// S_dist cells, as PCL's, seeds a tilted surface about 40% more densely than an axis-aligned one
+// (it crosses more cells); spacing the seeds on the surface keeps the count proportional to the
+// area in any pose.
+std::vector<int> spacedSeeds(const RegionVoxels& r, const SupervoxelParams& p) {
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-  for (int v = 0; v < count; ++v) lo = lo.cwiseMin(feat(v).xyz);
+  for (int v = 0; v < r.count; ++v) lo = lo.cwiseMin(r.feat(v).xyz);
   const float cell = static_cast<float>(p.seed_resolution);
   const float min_d2 = cell * cell;
   auto keyOf = [&](const Eigen::Vector3f& x, int dx, int dy, int dz) {
@@ -147,7 +161,7 @@ std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, in
                                 static_cast<std::int64_t>(q.y()) + dy + 1,
                                 static_cast<std::int64_t>(q.z()) + dz + 1);
   };
-  std::vector<std::pair<std::uint64_t, int>> scan(count);
+  std::vector<std::pair<std::uint64_t, int>> scan(r.count);
   // Scan in a scrambled (but fixed) order: a grid-ordered scan packs seeds regularly at some
   // angles and loosely at others; random sequential packing has the same density in any pose.
   auto scramble = [](std::uint64_t x) {  // splitmix64 finalizer
@@ -155,7 +169,7 @@ std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, in
     x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
     return x ^ (x >> 31);
   };
-  for (int v = 0; v < count; ++v)
+  for (int v = 0; v < r.count; ++v)
     scan[v] = {scramble(static_cast<std::uint64_t>(v) * 0x9E3779B97F4A7C15ULL + 1), v};
   std::sort(scan.begin(), scan.end());
   std::unordered_map<std::uint64_t, std::vector<int>> seed_cells;
@@ -163,14 +177,14 @@ std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, in
   for (const auto& entry : scan) {
     const int v = entry.second;
     bool free = true;
-    const Eigen::Vector3f& x = feat(v).xyz;
+    const Eigen::Vector3f& x = r.feat(v).xyz;
     for (int dx = -1; dx <= 1 && free; ++dx)
       for (int dy = -1; dy <= 1 && free; ++dy)
         for (int dz = -1; dz <= 1 && free; ++dz) {
           const auto it = seed_cells.find(keyOf(x, dx, dy, dz));
           if (it == seed_cells.end()) continue;
           for (int s : it->second)
-            if ((feat(s).xyz - x).squaredNorm() < min_d2) {
+            if ((r.feat(s).xyz - x).squaredNorm() < min_d2) {
               free = false;
               break;
             }
@@ -179,176 +193,205 @@ std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, in
     seeds.push_back(v);
     seed_cells[keyOf(x, 0, 0, 0)].push_back(v);
   }
+  return seeds;
+}
 
-  // Initial centres: the seed and its connected neighbours within 2 voxels (paper III-B).
+// Initial centres: the seed and its connected neighbours within 2 voxels (paper III-B).
+std::vector<VoxelFeature> initialCentres(const RegionVoxels& r, const std::vector<int>& seeds) {
   std::vector<VoxelFeature> centre(seeds.size());
-  {
-    std::vector<int> hood;
-    for (std::size_t s = 0; s < seeds.size(); ++s) {
-      hood.assign(1, seeds[s]);
-      for (int g1 : adj(seeds[s])) {
-        hood.push_back(g1 - base);
-        for (int g2 : adj(g1 - base)) hood.push_back(g2 - base);
+  std::vector<int> hood;
+  for (std::size_t s = 0; s < seeds.size(); ++s) {
+    hood.assign(1, seeds[s]);
+    for (int g1 : r.adj(seeds[s])) {
+      hood.push_back(g1 - r.base);
+      for (int g2 : r.adj(g1 - r.base)) hood.push_back(g2 - r.base);
+    }
+    std::sort(hood.begin(), hood.end());
+    hood.erase(std::unique(hood.begin(), hood.end()), hood.end());
+    centre[s] = r.mean(hood);
+  }
+  return centre;
+}
+
+// Re-seed each supervoxel at its member nearest its centre in D (ties: lower index).
+void reseedNearCentres(const RegionVoxels& r, const detail::DistanceWeights& w,
+                       RegionClustering& c) {
+  for (std::size_t s = 0; s < c.seeds.size(); ++s) {
+    float bd = std::numeric_limits<float>::max();
+    for (int v : c.members[s]) {
+      const float d = detail::featureDistanceSq(r.feat(v), c.centre[s], w);
+      if (d < bd) {
+        bd = d;
+        c.seeds[s] = v;
       }
-      std::sort(hood.begin(), hood.end());
-      hood.erase(std::unique(hood.begin(), hood.end()), hood.end());
-      centre[s] = meanFeature(voxels, hood, base);
     }
   }
+}
 
-  const int rings = std::max(
-      1, static_cast<int>(std::lround(p.search_factor * p.seed_resolution / p.voxel_resolution)));
-  std::vector<int> owner(count, -1);
-  std::vector<float> best(count);
-  std::vector<std::vector<int>> members;
-  std::vector<std::vector<int>> frontier;
+// Constrained growth from the seeds: one adjacency ring per round for every supervoxel, `rings`
+// rounds; a voxel goes to (or is taken by) the supervoxel whose centre is nearest in D.
+void growFromSeeds(const RegionVoxels& r, const detail::DistanceWeights& w, int rings,
+                   RegionClustering& c) {
+  const int ns = static_cast<int>(c.seeds.size());
+  std::fill(c.owner.begin(), c.owner.end(), -1);
+  std::fill(c.best.begin(), c.best.end(), std::numeric_limits<float>::max());
+  std::vector<std::vector<int>> frontier(ns);
+  for (int s = 0; s < ns; ++s) {
+    const int v = c.seeds[s];
+    const float d = detail::featureDistanceSq(r.feat(v), c.centre[s], w);
+    if (d < c.best[v]) {
+      c.owner[v] = s;
+      c.best[v] = d;
+    }
+    frontier[s].assign(1, v);
+  }
   std::vector<int> next;
-  for (int pass = 0; pass <= p.refinement_passes; ++pass) {
-    if (pass > 0) {
-      // Re-seed each supervoxel at its member nearest its centre in D (ties: lower index).
-      for (std::size_t s = 0; s < seeds.size(); ++s) {
-        float bd = std::numeric_limits<float>::max();
-        for (int v : members[s]) {
-          const float d = detail::featureDistanceSq(feat(v), centre[s], w);
-          if (d < bd) {
-            bd = d;
-            seeds[s] = v;
-          }
-        }
-      }
-    }
-    const int ns = static_cast<int>(seeds.size());
-    std::fill(owner.begin(), owner.end(), -1);
-    std::fill(best.begin(), best.end(), std::numeric_limits<float>::max());
-    frontier.assign(ns, {});
+  for (int ring = 0; ring < rings; ++ring) {
     for (int s = 0; s < ns; ++s) {
-      const int v = seeds[s];
-      const float d = detail::featureDistanceSq(feat(v), centre[s], w);
-      if (d < best[v]) {
-        owner[v] = s;
-        best[v] = d;
-      }
-      frontier[s].assign(1, v);
-    }
-    // Constrained growth: one adjacency ring per round for every supervoxel; a voxel goes to
-    // (or is taken by) the supervoxel whose centre is nearest in D.
-    for (int ring = 0; ring < rings; ++ring) {
-      for (int s = 0; s < ns; ++s) {
-        next.clear();
-        for (int v : frontier[s]) {
-          if (owner[v] != s) continue;
-          for (int g : adj(v)) {
-            const int u = g - base;
-            if (owner[u] == s) continue;
-            const float d = detail::featureDistanceSq(feat(u), centre[s], w);
-            if (d < best[u]) {
-              owner[u] = s;
-              best[u] = d;
-              next.push_back(u);
-            }
+      next.clear();
+      for (int v : frontier[s]) {
+        if (c.owner[v] != s) continue;
+        for (int g : r.adj(v)) {
+          const int u = g - r.base;
+          if (c.owner[u] == s) continue;
+          const float d = detail::featureDistanceSq(r.feat(u), c.centre[s], w);
+          if (d < c.best[u]) {
+            c.owner[u] = s;
+            c.best[u] = d;
+            next.push_back(u);
           }
         }
-        frontier[s].swap(next);
       }
+      frontier[s].swap(next);
     }
-    // Voxels out of reach: flood them into the nearest adjacent supervoxel, round by round.
-    for (bool changed = true; changed;) {
-      changed = false;
-      std::vector<std::pair<int, int>> assign;
-      for (int v = 0; v < count; ++v) {
-        if (owner[v] >= 0) continue;
-        int bs = -1;
-        float bd = std::numeric_limits<float>::max();
-        for (int g : adj(v)) {
-          const int s = owner[g - base];
-          if (s < 0) continue;
-          const float d = detail::featureDistanceSq(feat(v), centre[s], w);
-          if (d < bd || (d == bd && s < bs)) {
-            bd = d;
-            bs = s;
-          }
-        }
-        if (bs >= 0) assign.emplace_back(v, bs);
-      }
-      for (const auto& [v, s] : assign) owner[v] = s;
-      changed = !assign.empty();
-    }
-    // Components without any seed (cut off from the grid's seeds) become their own supervoxels.
-    for (int v = 0; v < count; ++v) {
-      if (owner[v] >= 0) continue;
-      const int s = static_cast<int>(seeds.size());
-      seeds.push_back(v);
-      owner[v] = s;
-      std::vector<int> comp{v};
-      for (std::size_t q = 0; q < comp.size(); ++q)
-        for (int g : adj(comp[q]))
-          if (owner[g - base] < 0) {
-            owner[g - base] = s;
-            comp.push_back(g - base);
-          }
-      std::sort(comp.begin(), comp.end());
-      centre.push_back(meanFeature(voxels, comp, base));
-    }
-    // Members; drop supervoxels that lost everything; update centres to their mean feature.
-    std::vector<std::vector<int>> grouped(seeds.size());
-    for (int v = 0; v < count; ++v) grouped[owner[v]].push_back(v);
-    members.clear();
-    std::vector<int> kept_seeds;
-    std::vector<VoxelFeature> kept_centres;
-    for (std::size_t s = 0; s < grouped.size(); ++s) {
-      if (grouped[s].empty()) continue;
-      kept_seeds.push_back(seeds[s]);
-      kept_centres.push_back(meanFeature(voxels, grouped[s], base));
-      members.push_back(std::move(grouped[s]));
-    }
-    seeds.swap(kept_seeds);
-    centre.swap(kept_centres);
   }
+}
 
-  // Tiny supervoxels join their adjacent supervoxel nearest in D (smallest first).
-  const int ns = static_cast<int>(members.size());
+// Voxels out of reach: flood them into the nearest adjacent supervoxel, round by round.
+void floodUnreached(const RegionVoxels& r, const detail::DistanceWeights& w, RegionClustering& c) {
+  for (bool changed = true; changed;) {
+    std::vector<std::pair<int, int>> assign;
+    for (int v = 0; v < r.count; ++v) {
+      if (c.owner[v] >= 0) continue;
+      int bs = -1;
+      float bd = std::numeric_limits<float>::max();
+      for (int g : r.adj(v)) {
+        const int s = c.owner[g - r.base];
+        if (s < 0) continue;
+        const float d = detail::featureDistanceSq(r.feat(v), c.centre[s], w);
+        if (d < bd || (d == bd && s < bs)) {
+          bd = d;
+          bs = s;
+        }
+      }
+      if (bs >= 0) assign.emplace_back(v, bs);
+    }
+    for (const auto& [v, s] : assign) c.owner[v] = s;
+    changed = !assign.empty();
+  }
+}
+
+// Components without any seed (cut off from the grid's seeds) become their own supervoxels.
+void seedLoneComponents(const RegionVoxels& r, RegionClustering& c) {
+  for (int v = 0; v < r.count; ++v) {
+    if (c.owner[v] >= 0) continue;
+    const int s = static_cast<int>(c.seeds.size());
+    c.seeds.push_back(v);
+    c.owner[v] = s;
+    std::vector<int> comp{v};
+    for (std::size_t q = 0; q < comp.size(); ++q)
+      for (int g : r.adj(comp[q]))
+        if (c.owner[g - r.base] < 0) {
+          c.owner[g - r.base] = s;
+          comp.push_back(g - r.base);
+        }
+    std::sort(comp.begin(), comp.end());
+    c.centre.push_back(r.mean(comp));
+  }
+}
+
+// Members; drop supervoxels that lost everything; update centres to their mean feature.
+void regroup(const RegionVoxels& r, RegionClustering& c) {
+  std::vector<std::vector<int>> grouped(c.seeds.size());
+  for (int v = 0; v < r.count; ++v) grouped[c.owner[v]].push_back(v);
+  c.members.clear();
+  std::vector<int> kept_seeds;
+  std::vector<VoxelFeature> kept_centres;
+  for (std::size_t s = 0; s < grouped.size(); ++s) {
+    if (grouped[s].empty()) continue;
+    kept_seeds.push_back(c.seeds[s]);
+    kept_centres.push_back(r.mean(grouped[s]));
+    c.members.push_back(std::move(grouped[s]));
+  }
+  c.seeds.swap(kept_seeds);
+  c.centre.swap(kept_centres);
+}
+
+// Tiny supervoxels (under min_voxels) join their adjacent supervoxel nearest in D (smallest
+// first); an isolated one stays.
+void mergeTiny(const RegionVoxels& r, const SupervoxelParams& p, const detail::DistanceWeights& w,
+               RegionClustering& c) {
+  const int ns = static_cast<int>(c.members.size());
   for (int s = 0; s < ns; ++s)
-    for (int v : members[s]) owner[v] = s;
+    for (int v : c.members[s]) c.owner[v] = s;
   std::vector<int> order(ns);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return members[a].size() < members[b].size(); });
+                   [&](int a, int b) { return c.members[a].size() < c.members[b].size(); });
   for (int s : order) {
-    const std::size_t size = members[s].size();
+    const std::size_t size = c.members[s].size();
     if (size == 0 || static_cast<int>(size) >= p.min_voxels) continue;
     int bt = -1;
     float bd = std::numeric_limits<float>::max();
-    for (int v : members[s])
-      for (int g : adj(v)) {
-        const int t = owner[g - base];
+    for (int v : c.members[s])
+      for (int g : r.adj(v)) {
+        const int t = c.owner[g - r.base];
         if (t == s) continue;
-        const float d = detail::featureDistanceSq(centre[s], centre[t], w);
+        const float d = detail::featureDistanceSq(c.centre[s], c.centre[t], w);
         if (d < bd || (d == bd && t < bt)) {
           bd = d;
           bt = t;
         }
       }
     if (bt < 0) continue;  // an isolated component: nothing to join
-    for (int v : members[s]) owner[v] = bt;
-    members[bt].insert(members[bt].end(), members[s].begin(), members[s].end());
-    std::sort(members[bt].begin(), members[bt].end());
-    members[s].clear();
-    centre[bt] = meanFeature(voxels, members[bt], base);
+    for (int v : c.members[s]) c.owner[v] = bt;
+    std::vector<int>& into = c.members[bt];
+    into.insert(into.end(), c.members[s].begin(), c.members[s].end());
+    std::sort(into.begin(), into.end());
+    c.members[s].clear();
+    c.centre[bt] = r.mean(into);
   }
+}
+
+// Flow-constrained clustering of one region's voxels [base, base + count). Returns the members
+// (local indices, ascending) of each supervoxel, in seed order.
+std::vector<std::vector<int>> clusterRegion(const std::vector<Voxel>& voxels, int base, int count,
+                                            const SupervoxelParams& p,
+                                            const detail::DistanceWeights& w) {
+  const RegionVoxels r{voxels, base, count};
+  RegionClustering c;
+  c.seeds = spacedSeeds(r, p);
+  c.centre = initialCentres(r, c.seeds);
+  c.owner.assign(count, -1);
+  c.best.resize(count);
+  const int rings = std::max(
+      1, static_cast<int>(std::lround(p.search_factor * p.seed_resolution / p.voxel_resolution)));
+  for (int pass = 0; pass <= p.refinement_passes; ++pass) {
+    if (pass > 0) reseedNearCentres(r, w, c);
+    growFromSeeds(r, w, rings, c);
+    floodUnreached(r, w, c);
+    seedLoneComponents(r, c);
+    regroup(r, c);
+  }
+  mergeTiny(r, p, w, c);
   std::vector<std::vector<int>> out;
-  for (auto& m : members)
+  for (auto& m : c.members)
     if (!m.empty()) out.push_back(std::move(m));
   return out;
 }
 
-}  // namespace
-
-Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vector3f>& normals,
-                               const std::vector<std::vector<int>>& regions,
-                               const Eigen::Vector3d& object_centroid,
-                               const SupervoxelParams& params) {
-  checkParams(params);
-  const std::size_t n = cloud.size();
+void checkInputs(std::size_t n, const std::vector<Eigen::Vector3f>& normals,
+                 const std::vector<std::vector<int>>& regions) {
   if (normals.size() != n) {
     throw Error("supervoxels: " + std::to_string(normals.size()) + " normals for " +
                 std::to_string(n) + " points; pass one normal per point");
@@ -359,13 +402,15 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
         throw Error("supervoxels: region index " + std::to_string(i) + " is outside the " +
                     std::to_string(n) + "-point cloud");
       }
-  Supervoxels out;
-  out.point_voxel.assign(n, -1);
-  out.point_supervoxel.assign(n, -1);
-  const int nr = static_cast<int>(regions.size());
+}
 
-  // 1. Voxels and adjacency, one octree per region (regions in parallel).
-  auto t0 = Clock::now();
+// 1. Voxels and adjacency, one octree per region (regions in parallel), into out.voxels with
+// global neighbour indices and out.point_voxel. Returns each region's first voxel (and the
+// total last).
+std::vector<int> voxelize(const Cloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+                          const std::vector<std::vector<int>>& regions,
+                          const SupervoxelParams& params, Supervoxels& out) {
+  const int nr = static_cast<int>(regions.size());
   std::vector<std::vector<Voxel>> per_region(nr);
   detail::ParallelFailure failure;  // docs/architecture.md, "Exceptions and OpenMP regions"
 #pragma omp parallel for schedule(dynamic, 1)
@@ -383,58 +428,61 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
       out.voxels.push_back(std::move(v));
     }
   }
-  per_region.clear();
   const int nv = static_cast<int>(out.voxels.size());
   for (int v = 0; v < nv; ++v)
     for (int i : out.voxels[v].points) out.point_voxel[i] = v;
-  out.voxels_ms = msSince(t0);
+  return base;
+}
 
-  // 2. FPFH on voxel centroids over the connected neighbours within 2 voxels, inside the radius.
-  t0 = Clock::now();
-  {
-    const float radius = static_cast<float>(
-        params.fpfh_radius > 0.0 ? params.fpfh_radius : 2.0 * params.voxel_resolution);
-    const float r2 = radius * radius;
-    std::vector<Eigen::Vector3f> centroids(nv), vnormals(nv);
-    for (int v = 0; v < nv; ++v) {
-      centroids[v] = out.voxels[v].feature.xyz;
-      vnormals[v] = out.voxels[v].normal;
-    }
-    std::vector<std::vector<int>> hood(nv);
-#pragma omp parallel
-    {
-      // Stamps instead of sort + unique: 2-hop lists hold ~300 entries with repeats.
-      std::vector<int> stamp;
-      failure.run([&] { stamp.assign(nv, -1); });
-#pragma omp for schedule(static)
-      for (int v = 0; v < nv; ++v)
-        failure.run([&] {
-          if (static_cast<int>(stamp.size()) != nv)
-            return;  // its allocation failed: rethrown below
-          std::vector<int>& h = hood[v];
-          stamp[v] = v;
-          auto visit = [&](int u) {
-            if (stamp[u] == v) return;
-            stamp[u] = v;
-            if ((centroids[u] - centroids[v]).squaredNorm() <= r2) h.push_back(u);
-          };
-          for (int g1 : out.voxels[v].neighbours) {
-            visit(g1);
-            for (int g2 : out.voxels[g1].neighbours) visit(g2);
-          }
-          std::sort(h.begin(), h.end());
-        });
-    }
-    failure.rethrow();
-    const std::vector<Fpfh> fpfh = computeFpfh(centroids, vnormals, hood);
-    for (int v = 0; v < nv; ++v) out.voxels[v].feature.fpfh = fpfh[v];
+// 2. FPFH on voxel centroids over the connected neighbours within 2 voxels, inside the radius.
+void voxelFpfh(const SupervoxelParams& params, std::vector<Voxel>& voxels) {
+  const int nv = static_cast<int>(voxels.size());
+  const float radius = static_cast<float>(params.fpfh_radius > 0.0 ? params.fpfh_radius
+                                                                   : 2.0 * params.voxel_resolution);
+  const float r2 = radius * radius;
+  std::vector<Eigen::Vector3f> centroids(nv), vnormals(nv);
+  for (int v = 0; v < nv; ++v) {
+    centroids[v] = voxels[v].feature.xyz;
+    vnormals[v] = voxels[v].normal;
   }
-  out.fpfh_ms = msSince(t0);
+  std::vector<std::vector<int>> hood(nv);
+  detail::ParallelFailure failure;
+#pragma omp parallel
+  {
+    // Stamps instead of sort + unique: 2-hop lists hold ~300 entries with repeats.
+    std::vector<int> stamp;
+    failure.run([&] { stamp.assign(nv, -1); });
+#pragma omp for schedule(static)
+    for (int v = 0; v < nv; ++v)
+      failure.run([&] {
+        if (static_cast<int>(stamp.size()) != nv) return;  // its allocation failed: rethrown below
+        std::vector<int>& h = hood[v];
+        stamp[v] = v;
+        auto visit = [&](int u) {
+          if (stamp[u] == v) return;
+          stamp[u] = v;
+          if ((centroids[u] - centroids[v]).squaredNorm() <= r2) h.push_back(u);
+        };
+        for (int g1 : voxels[v].neighbours) {
+          visit(g1);
+          for (int g2 : voxels[g1].neighbours) visit(g2);
+        }
+        std::sort(h.begin(), h.end());
+      });
+  }
+  failure.rethrow();
+  const std::vector<Fpfh> fpfh = computeFpfh(centroids, vnormals, hood);
+  for (int v = 0; v < nv; ++v) voxels[v].feature.fpfh = fpfh[v];
+}
 
-  // 3. Clustering, regions in parallel; labels numbered by region, then seed order.
-  t0 = Clock::now();
+// 3. Clustering, regions in parallel, into out.supervoxels (their voxels only); labels numbered
+// by region, then seed order.
+void clusterRegions(const std::vector<int>& base, const SupervoxelParams& params,
+                    Supervoxels& out) {
+  const int nr = static_cast<int>(base.size()) - 1;
   const detail::DistanceWeights w = detail::distanceWeights(params);
   std::vector<std::vector<std::vector<int>>> clusters(nr);
+  detail::ParallelFailure failure;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int r = 0; r < nr; ++r)
     failure.run([&] {
@@ -451,35 +499,66 @@ Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vect
       out.supervoxels.push_back(std::move(sv));
     }
   }
-  const int nsv = static_cast<int>(out.supervoxels.size());
   for (const Supervoxel& sv : out.supervoxels)
     for (int v : sv.voxels) out.voxels[v].supervoxel = sv.label;
+}
+
+// A supervoxel's points, adjacent supervoxels, centroid, normal (PCA, away from the object's
+// centroid) and mean feature, from its voxels.
+void describeSupervoxel(const Cloud& cloud, const std::vector<Voxel>& voxels,
+                        const Eigen::Vector3d& object_centroid, Supervoxel& sv) {
+  for (int v : sv.voxels) {
+    const Voxel& vox = voxels[v];
+    sv.points.insert(sv.points.end(), vox.points.begin(), vox.points.end());
+    for (int g : vox.neighbours)
+      if (voxels[g].supervoxel != sv.label) sv.adjacent.push_back(voxels[g].supervoxel);
+  }
+  std::sort(sv.points.begin(), sv.points.end());
+  std::sort(sv.adjacent.begin(), sv.adjacent.end());
+  sv.adjacent.erase(std::unique(sv.adjacent.begin(), sv.adjacent.end()), sv.adjacent.end());
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : sv.points) c += cloud[i].getVector3fMap().cast<double>();
+  sv.centroid = c / static_cast<double>(sv.points.size());
+  sv.normal = pcaNormal(cloud, sv.points, object_centroid);
+  if (!sv.normal.allFinite()) {
+    // A supervoxel too thin for PCA (one row of points): use its voxels' mean normal.
+    Eigen::Vector3d nsum = Eigen::Vector3d::Zero();
+    for (int v : sv.voxels) nsum += voxels[v].normal.cast<double>();
+    sv.normal = nsum.normalized();
+    if (sv.normal.dot(sv.centroid - object_centroid) < 0) sv.normal = -sv.normal;
+  }
+  sv.feature = meanFeature(voxels, sv.voxels, 0);
+}
+
+}  // namespace
+
+Supervoxels computeSupervoxels(const Cloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+                               const std::vector<std::vector<int>>& regions,
+                               const Eigen::Vector3d& object_centroid,
+                               const SupervoxelParams& params) {
+  checkParams(params);
+  const std::size_t n = cloud.size();
+  checkInputs(n, normals, regions);
+  Supervoxels out;
+  out.point_voxel.assign(n, -1);
+  out.point_supervoxel.assign(n, -1);
+
+  auto t0 = Clock::now();
+  const std::vector<int> base = voxelize(cloud, normals, regions, params, out);
+  out.voxels_ms = msSince(t0);
+
+  t0 = Clock::now();
+  voxelFpfh(params, out.voxels);
+  out.fpfh_ms = msSince(t0);
+
+  t0 = Clock::now();
+  clusterRegions(base, params, out);
+  const int nsv = static_cast<int>(out.supervoxels.size());
+  detail::ParallelFailure failure;
 #pragma omp parallel for schedule(dynamic, 16)
   for (int s = 0; s < nsv; ++s)
-    failure.run([&] {
-      Supervoxel& sv = out.supervoxels[s];
-      for (int v : sv.voxels) {
-        const Voxel& vox = out.voxels[v];
-        sv.points.insert(sv.points.end(), vox.points.begin(), vox.points.end());
-        for (int g : vox.neighbours)
-          if (out.voxels[g].supervoxel != s) sv.adjacent.push_back(out.voxels[g].supervoxel);
-      }
-      std::sort(sv.points.begin(), sv.points.end());
-      std::sort(sv.adjacent.begin(), sv.adjacent.end());
-      sv.adjacent.erase(std::unique(sv.adjacent.begin(), sv.adjacent.end()), sv.adjacent.end());
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (int i : sv.points) c += cloud[i].getVector3fMap().cast<double>();
-      sv.centroid = c / static_cast<double>(sv.points.size());
-      sv.normal = pcaNormal(cloud, sv.points, object_centroid);
-      if (!sv.normal.allFinite()) {
-        // A supervoxel too thin for PCA (one row of points): use its voxels' mean normal.
-        Eigen::Vector3d nsum = Eigen::Vector3d::Zero();
-        for (int v : sv.voxels) nsum += out.voxels[v].normal.cast<double>();
-        sv.normal = nsum.normalized();
-        if (sv.normal.dot(sv.centroid - object_centroid) < 0) sv.normal = -sv.normal;
-      }
-      sv.feature = meanFeature(out.voxels, sv.voxels, 0);
-    });
+    failure.run(
+        [&] { describeSupervoxel(cloud, out.voxels, object_centroid, out.supervoxels[s]); });
   failure.rethrow();
   for (const Supervoxel& sv : out.supervoxels)
     for (int i : sv.points) out.point_supervoxel[i] = sv.label;

@@ -128,14 +128,13 @@ Eigen::Vector3d BSplineHeightField::normal(double x, double y) const {
   return Eigen::Vector3d(-v.dzdx, -v.dzdy, 1.0).normalized();
 }
 
-SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
-                         const SurfaceFitParams& params) {
-  checkParams(params);
-  if (points.empty()) {
-    throw Error("surface fit: no contact points; a pad without contact has no surface");
-  }
+namespace {
+
+// The contact points' extent in fit.min/max; throws palpate::Error for a point that is not
+// finite or lies outside the pad (more than outside_tolerance).
+void contactExtent(const std::vector<Eigen::Vector3d>& points, const SurfaceFitParams& params,
+                   SurfaceFit& fit) {
   const double hx = 0.5 * params.pad.length, hy = 0.5 * params.pad.width;
-  SurfaceFit fit;
   fit.min_x = fit.min_y = std::numeric_limits<double>::infinity();
   fit.max_x = fit.max_y = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -156,20 +155,12 @@ SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
     fit.min_y = std::min(fit.min_y, p.y());
     fit.max_y = std::max(fit.max_y, p.y());
   }
+}
 
-  BSplineHeightField& s = fit.surface;
-  s.x0 = -hx;
-  s.x1 = hx;
-  s.y0 = -hy;
-  s.y1 = hy;
-  s.spans_x = params.spans_x;
-  s.spans_y = params.spans_y;
-  const Axis ax{s.x0, params.pad.length / s.spans_x, s.spans_x};
-  const Axis ay{s.y0, params.pad.width / s.spans_y, s.spans_y};
-  const int nx = s.spans_x + 3, ny = s.spans_y + 3, m = nx * ny;
-
-  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(m, m);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m);
+// The data term of the penalized least squares: the mean over the points of the squared height
+// residual, as normal equations on the nx x ny control points (row-major, y outer).
+void addDataTerm(const std::vector<Eigen::Vector3d>& points, const Axis& ax, const Axis& ay, int nx,
+                 Eigen::MatrixXd& normal, Eigen::VectorXd& rhs) {
   const double wdata = 1.0 / static_cast<double>(points.size());
   std::array<double, 4> bx, dx1, dx2, by, dy1, dy2;
   std::array<int, 16> idx;
@@ -189,6 +180,11 @@ SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
       for (int b = 0; b < 16; ++b) normal(idx[a], idx[b]) += wdata * val[a] * val[b];
     }
   }
+}
+
+// The smoothness (thin-plate bending, scaled by the pad's area) and tension penalties.
+void addPenalties(const Axis& ax, const Axis& ay, const SurfaceFitParams& params,
+                  Eigen::MatrixXd& normal) {
   const auto gx = gramMatrices(ax);
   const auto gy = gramMatrices(ay);
   const double area = params.pad.length * params.pad.width;
@@ -198,6 +194,35 @@ SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
   addKron(normal, lambda, gy[2], gx[0]);          // f_yy^2
   addKron(normal, params.tension, gy[0], gx[1]);  // f_x^2
   addKron(normal, params.tension, gy[1], gx[0]);  // f_y^2
+}
+
+}  // namespace
+
+SurfaceFit fitPadSurface(const std::vector<Eigen::Vector3d>& points,
+                         const SurfaceFitParams& params) {
+  checkParams(params);
+  if (points.empty()) {
+    throw Error("surface fit: no contact points; a pad without contact has no surface");
+  }
+  const double hx = 0.5 * params.pad.length, hy = 0.5 * params.pad.width;
+  SurfaceFit fit;
+  contactExtent(points, params, fit);
+
+  BSplineHeightField& s = fit.surface;
+  s.x0 = -hx;
+  s.x1 = hx;
+  s.y0 = -hy;
+  s.y1 = hy;
+  s.spans_x = params.spans_x;
+  s.spans_y = params.spans_y;
+  const Axis ax{s.x0, params.pad.length / s.spans_x, s.spans_x};
+  const Axis ay{s.y0, params.pad.width / s.spans_y, s.spans_y};
+  const int nx = s.spans_x + 3, ny = s.spans_y + 3, m = nx * ny;
+
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(m, m);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m);
+  addDataTerm(points, ax, ay, nx, normal, rhs);
+  addPenalties(ax, ay, params, normal);
 
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
   PALPATE_CHECK(ldlt.info() == Eigen::Success && ldlt.isPositive(),

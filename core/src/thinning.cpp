@@ -13,6 +13,60 @@
 
 namespace palpate::detail {
 
+namespace {
+
+// (cube key, input index) of the finite points, sorted: each run of one key is a cube, members by
+// index. Cubes of `cube` metres from `lo`.
+std::vector<std::pair<std::uint64_t, int>> byCube(const Cloud& cloud, const Eigen::Vector3d& lo,
+                                                  double cube, std::size_t finite_points) {
+  std::vector<std::pair<std::uint64_t, int>> keyed;
+  keyed.reserve(finite_points);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const PointT& p = cloud[i];
+    if (!pcl::isXYZFinite(p)) continue;
+    const Eigen::Vector3d c = (p.getVector3fMap().cast<double>() - lo) / cube;
+    keyed.emplace_back(packVoxelKey(static_cast<std::int64_t>(std::floor(c.x())),
+                                    static_cast<std::int64_t>(std::floor(c.y())),
+                                    static_cast<std::int64_t>(std::floor(c.z()))),
+                       static_cast<int>(i));
+  }
+  std::sort(keyed.begin(), keyed.end());
+  return keyed;
+}
+
+// The representative of each cube (the member nearest the cube's centroid; ties: the smaller
+// index), as input indices; cube_of[i] = the cube of each member.
+std::vector<int> cubeRepresentatives(const Cloud& cloud,
+                                     const std::vector<std::pair<std::uint64_t, int>>& keyed,
+                                     std::vector<int>& cube_of) {
+  std::vector<int> chosen;
+  for (std::size_t a = 0; a < keyed.size();) {
+    std::size_t b = a;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    while (b < keyed.size() && keyed[b].first == keyed[a].first) {
+      sum += cloud[keyed[b].second].getVector3fMap().cast<double>();
+      ++b;
+    }
+    const Eigen::Vector3d centroid = sum / static_cast<double>(b - a);
+    int best = keyed[a].second;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t m = a; m < b; ++m) {
+      const int i = keyed[m].second;
+      const double d2 = (cloud[i].getVector3fMap().cast<double>() - centroid).squaredNorm();
+      if (d2 < best_d2) {  // members are in ascending index order: ties keep the smaller
+        best_d2 = d2;
+        best = i;
+      }
+      cube_of[i] = static_cast<int>(chosen.size());
+    }
+    chosen.push_back(best);
+    a = b;
+  }
+  return chosen;
+}
+
+}  // namespace
+
 Thinning thinToCubes(const Cloud& cloud, double cube) {
   PALPATE_CHECK(cube > 0 && std::isfinite(cube), "thinToCubes: cube " << cube << " m");
   Thinning t;
@@ -39,45 +93,9 @@ Thinning thinToCubes(const Cloud& cloud, double cube) {
     return keep_all();
   }
 
-  // (cube key, input index), sorted: each run of one key is a cube, members by index.
-  std::vector<std::pair<std::uint64_t, int>> keyed;
-  keyed.reserve(t.finite_points);
-  for (std::size_t i = 0; i < n; ++i) {
-    const PointT& p = cloud[i];
-    if (!pcl::isXYZFinite(p)) continue;
-    const Eigen::Vector3d c = (p.getVector3fMap().cast<double>() - lo) / cube;
-    keyed.emplace_back(packVoxelKey(static_cast<std::int64_t>(std::floor(c.x())),
-                                    static_cast<std::int64_t>(std::floor(c.y())),
-                                    static_cast<std::int64_t>(std::floor(c.z()))),
-                       static_cast<int>(i));
-  }
-  std::sort(keyed.begin(), keyed.end());
-
-  // The representative of each cube, and which cube each point is in.
-  std::vector<int> chosen;          // per cube: input index of its representative
+  const std::vector<std::pair<std::uint64_t, int>> keyed = byCube(cloud, lo, cube, t.finite_points);
   std::vector<int> cube_of(n, -1);  // per input point: cube index
-  for (std::size_t a = 0; a < keyed.size();) {
-    std::size_t b = a;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (b < keyed.size() && keyed[b].first == keyed[a].first) {
-      sum += cloud[keyed[b].second].getVector3fMap().cast<double>();
-      ++b;
-    }
-    const Eigen::Vector3d centroid = sum / static_cast<double>(b - a);
-    int best = keyed[a].second;
-    double best_d2 = std::numeric_limits<double>::infinity();
-    for (std::size_t m = a; m < b; ++m) {
-      const int i = keyed[m].second;
-      const double d2 = (cloud[i].getVector3fMap().cast<double>() - centroid).squaredNorm();
-      if (d2 < best_d2) {  // members are in ascending index order: ties keep the smaller
-        best_d2 = d2;
-        best = i;
-      }
-      cube_of[i] = static_cast<int>(chosen.size());
-    }
-    chosen.push_back(best);
-    a = b;
-  }
+  const std::vector<int> chosen = cubeRepresentatives(cloud, keyed, cube_of);
   t.mean_occupancy = static_cast<double>(t.finite_points) / static_cast<double>(chosen.size());
   if (t.mean_occupancy < kMinMeanOccupancy) return keep_all();  // not oversampled: keep every point
 
