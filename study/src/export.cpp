@@ -17,6 +17,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/core/version.h"
+#include "palpate/study/subject_record.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -128,7 +129,9 @@ left out of human analyses unless asked).
 - trials.csv: one row per trial (participant x object x trial): status (pending, active,
   paused, done, skipped), step (next protocol step), skip_reason, n_a (the algorithm's set size,
   the number the subject had to pick), capture_attempt, seed, the current cloud file (relative
-  to the store) with its FNV-1a 64 checksum and point count.
+  to the store) with its FNV-1a 64 checksum and point count, protocol_deviation (empty, or when
+  the operator took the view from the subject during the selection and handed it back; the
+  events subject_left / subject_returned in events.csv).
 - grasps.csv: one row per grasp per set: set = pool (every pool grasp, rank -1) or the
   algorithm / random / top_ranked / human selections (rank = order in the set); pad_coverage =
   the fraction of the pad area facing object points at the planned pose.
@@ -153,6 +156,22 @@ left out of human analyses unless asked).
   method parameters, software version and git revision of every session).
 )";
 
+// A trial's protocol deviations (subject_record.h) for trials.csv and study.json.
+std::string deviationText(const SessionStore& store, std::int64_t trial_id) {
+  return describeDeviations(protocolDeviations(store, trial_id));
+}
+nlohmann::json deviationsJson(const SessionStore& store, std::int64_t trial_id) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ProtocolDeviation& d : protocolDeviations(store, trial_id)) {
+    out.push_back({{"kind", "subject_mode_left_during_selection"},
+                   {"left_at", d.left_at},
+                   {"returned_at", d.returned_at.empty() ? nlohmann::json(nullptr)
+                                                         : nlohmann::json(d.returned_at)},
+                   {"picks_at_leave", d.picks_at_leave}});
+  }
+  return out;
+}
+
 }  // namespace
 
 ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir) {
@@ -173,7 +192,7 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
     CsvWriter tw(path("trials.csv"),
                  {"participant", "subject_kind", "pilot", "object", "abbreviation", "trial",
                   "sequence", "status", "step", "skip_reason", "n_a", "capture_attempt", "seed",
-                  "cloud_file", "cloud_checksum_fnv1a64", "cloud_points"});
+                  "cloud_file", "cloud_checksum_fnv1a64", "cloud_points", "protocol_deviation"});
     CsvWriter gw(path("grasps.csv"),
                  {"participant", "object", "trial", "set", "rank", "grasp_id", "x_m", "y_m", "z_m",
                   "qw", "qx", "qy", "qz", "width_m", "score", "antipodal", "approach_angle_rad",
@@ -199,13 +218,15 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
               csvField(t.object), csvField(abbr), trial, std::to_string(t.sequence), toString(t.status),
               toString(t.step), csvField(t.skip_reason), std::to_string(t.n_a),
               std::to_string(t.capture_attempt), std::to_string(t.seed), csvField(rel_file),
-              capture ? capture->checksum : "", capture ? std::to_string(capture->points) : ""});
+              capture ? capture->checksum : "", capture ? std::to_string(capture->points) : "",
+              csvField(deviationText(store, t.id))});
       nlohmann::json tj = {{"participant", t.participant},       {"subject_kind", t.subject_kind},
                            {"subject_source", t.subject_source}, {"object", t.object},
                            {"trial", t.trial_index + 1},         {"sequence", t.sequence},
                            {"status", toString(t.status)},       {"step", toString(t.step)},
                            {"skip_reason", t.skip_reason},       {"n_a", t.n_a},
                            {"seed", std::to_string(t.seed)}};
+      tj["protocol_deviations"] = deviationsJson(store, t.id);
       const auto pool_id = store.currentPoolId(t.id);
       if (!pool_id) {
         trials_json.push_back(tj);

@@ -109,8 +109,12 @@ OperatorScene OperatorWorkflow::scene(std::int64_t trial_id, bool with_layers) c
   s.algorithm_ids = algorithmSet(trial_id);
   // While the subject picks, their picks are the committed events replayed; after the confirm,
   // the stored set.
-  s.picks = t.step == TrialStep::kSubject ? replayPicks(store_.subjectEvents(trial_id))
-                                          : humanPicks(trial_id);
+  if (t.step == TrialStep::kSubject) {
+    s.history = subjectHistory(store_, trial_id);
+    s.picks = s.history.picks;
+  } else {
+    s.picks = humanPicks(trial_id);
+  }
   if (!with_layers) return s;
   try {
     const MethodParams method = methodParamsFromJson(definition().method);
@@ -129,6 +133,14 @@ OperatorScene OperatorWorkflow::scene(std::int64_t trial_id, bool with_layers) c
 
 void OperatorWorkflow::apply(std::int64_t trial_id, const SubjectAction& action) {
   engine_.apply(trial_id, action);
+}
+
+void OperatorWorkflow::recordSubjectModeChange(std::int64_t trial_id, bool left, int picks) {
+  store_.recordSubjectModeChange(trial_id, left, picks);
+}
+
+std::vector<ProtocolDeviation> OperatorWorkflow::deviations(std::int64_t trial_id) const {
+  return protocolDeviations(store_, trial_id);
 }
 
 TrialProbes OperatorWorkflow::probes(std::int64_t trial_id) const {

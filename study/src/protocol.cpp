@@ -11,6 +11,7 @@
 
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/study/subject_record.h"
 #include "store_internal.h"
 #include "study_util.h"
 
@@ -452,7 +453,8 @@ void ProtocolEngine::deselect(std::int64_t trial_id, int grasp_id) {
 
 void ProtocolEngine::undo(std::int64_t trial_id) {
   checkPickable(trial_id, -1);
-  store_.addSubjectEvent(trial_id, SubjectEventKind::kUndo, -1, {});
+  // With the grasp whose pick it reverts: a resumed selection rebuilds its undo history from it.
+  store_.addSubjectEvent(trial_id, SubjectEventKind::kUndo, undoTarget(store_, trial_id), {});
 }
 
 void ProtocolEngine::viewChange(std::int64_t trial_id, const Pose& camera) {
@@ -477,8 +479,11 @@ void ProtocolEngine::apply(std::int64_t trial_id, const SubjectAction& a) {
     case SubjectEventKind::kUndo:
       undo(trial_id);
       return;
-    case SubjectEventKind::kRedo:
-      a.picked ? select(trial_id, a.grasp_id) : deselect(trial_id, a.grasp_id);
+    case SubjectEventKind::kRedo:  // flagged, so the redo history survives a resume
+      checkPickable(trial_id, a.grasp_id);
+      store_.addSubjectEvent(trial_id,
+                             a.picked ? SubjectEventKind::kSelect : SubjectEventKind::kDeselect,
+                             a.grasp_id, {{"redo", true}});
       return;
     case SubjectEventKind::kViewChange:
       viewChange(trial_id, a.camera);

@@ -14,6 +14,7 @@
 #include "palpate/core/version.h"
 #include "palpate/study/export.h"
 #include "palpate/study/informativeness.h"
+#include "palpate/study/subject_record.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -34,6 +35,26 @@ std::string fixed(double v, int decimals) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
+}
+
+// Trials whose selection was interrupted (the operator took the view from the subject), with the
+// times; every trial, included in the tables or not (subject_record.h).
+void writeDeviations(std::ostream& md, const SessionStore& store) {
+  md << "\n## Protocol deviations\n\n";
+  const std::vector<ProtocolDeviation> all = protocolDeviations(store);
+  if (all.empty()) {
+    md << "None: no subject's selection was interrupted.\n";
+    return;
+  }
+  md << "The operator left subject mode while the subject was still picking (the subject's "
+        "unfinished picks were hidden from the operator's view).\n\n| participant | object | "
+        "trial | left at (UTC) | picks then | handed back at (UTC) |\n|---|---|---:|---|---:|---|\n";
+  for (const ProtocolDeviation& d : all) {
+    const TrialRow t = store.trial(d.trial_id);
+    md << "| " << t.participant << " | " << t.object << " | " << t.trial_index + 1 << " | "
+       << d.left_at << " | " << d.picks_at_leave << " | "
+       << (d.returned_at.empty() ? std::string("not handed back") : d.returned_at) << " |\n";
+  }
 }
 
 void writeFile(const std::string& path, const std::string& text) {
@@ -258,6 +279,7 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
          << " | " << cap << " |\n";
     }
   }
+  writeDeviations(md, store);
   md << "\nFiles: table1.csv, fig7.csv, agreement.csv"
      << (info.empty() ? "" : ", informativeness.csv") << " (tidy; columns in their headers).\n";
   writeFile(path("report.md"), md.str());

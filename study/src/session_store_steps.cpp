@@ -594,6 +594,18 @@ void SessionStore::recordFault(std::int64_t trial_id, const std::string& fault) 
   });
 }
 
+void SessionStore::recordSubjectModeChange(std::int64_t trial_id, bool left, int picks) {
+  const TrialRow t = trial(trial_id);
+  if (t.step != TrialStep::kSubject || t.status != TrialStatus::kActive) {
+    throw Error("trial " + std::to_string(trial_id) + " is not waiting for the subject (step " +
+                toString(t.step) + ", " + toString(t.status) +
+                "); leaving subject mode is recorded only during a selection");
+  }
+  const char* kind = left ? "subject_left" : "subject_returned";
+  inTransaction(*db_, databasePath(dir_), std::string("recording '") + kind + "'",
+                [&] { insertEvent(trial_id, kind, -1, {{"picks", picks}}); });
+}
+
 std::optional<StoredCapture> SessionStore::currentCapture(std::int64_t trial_id) const {
   SQLite::Statement s(*db_,
                       "SELECT id, attempt, file, checksum_fnv1a64, points, base_from_camera_json, "

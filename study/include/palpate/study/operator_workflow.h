@@ -20,6 +20,7 @@
 #include "palpate/study/analysis.h"
 #include "palpate/study/protocol.h"
 #include "palpate/study/session_store.h"
+#include "palpate/study/subject_record.h"
 #include "palpate/study/trial_backend.h"
 #include "palpate/study/trial_probes.h"
 
@@ -47,6 +48,7 @@ struct OperatorScene {
   std::vector<int> algorithm_ids;  // the algorithm's set: hidden from the subject
   int n_a = 0;                     // what the subject is told
   std::vector<int> picks;          // the subject's picks, in order (replayed while picking)
+  SubjectHistory history;          // while picking: their undo / redo history (subject_record.h)
   // The saliency layers of the capture (computeSaliency with the study's method params) and the
   // tactile poses on them; a null map when not asked for, or with layers_note saying why they
   // could not be computed.
@@ -90,6 +92,11 @@ class OperatorWorkflow {
   // The subject's action, committed now (ProtocolEngine::apply). Throws palpate::Error when the
   // store refuses it (e.g. confirm with the wrong count).
   void apply(std::int64_t trial_id, const SubjectAction& action);
+  // The operator takes the view back while the subject picks (left) or hands it back: recorded
+  // as a protocol deviation (SessionStore::recordSubjectModeChange). Throws palpate::Error
+  // unless the trial waits for the subject.
+  void recordSubjectModeChange(std::int64_t trial_id, bool left, int picks);
+  std::vector<ProtocolDeviation> deviations(std::int64_t trial_id) const;
 
   // The trial's executed probes by condition, with the analysis' entropy, pair and cosine of each
   // (loadTrialProbes; docs/operator_view.md "Probes of a trial"). Throws palpate::Error for an
