@@ -1,5 +1,7 @@
 #include "palpate/widgets/comparison_panel.h"
 
+#include <algorithm>
+
 #include <qcustomplot.h>
 #include <QComboBox>
 #include <QDir>
@@ -9,6 +11,7 @@
 #include <QHeaderView>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTextStream>
@@ -26,12 +29,17 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent) {
   table_->setObjectName("table1");
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   tabs_->addTab(table_, "Table I: distance to the nearest human grasp");
+  // The plots side by side, each at a legible size; the page scrolls when they do not fit.
   plots_page_ = new QWidget(this);
   auto* plots_layout = new QHBoxLayout(plots_page_);
   cosine_ = new QCustomPlot(plots_page_);
-  cosine_->setMinimumSize(240, 220);
+  cosine_->setMinimumSize(260, 240);
   plots_layout->addWidget(cosine_, 1);
-  tabs_->addTab(plots_page_, "Fig. 7: tactile similarity and entropy");
+  auto* plots_scroll = new QScrollArea(this);
+  plots_scroll->setWidget(plots_page_);
+  plots_scroll->setWidgetResizable(true);
+  plots_scroll->setFrameShape(QFrame::NoFrame);
+  tabs_->addTab(plots_scroll, "Fig. 7: tactile similarity and entropy");
   layout->addWidget(tabs_);
 
   auto* row = new QHBoxLayout;
@@ -67,10 +75,12 @@ void ComparisonPanel::setFig7(const Fig7Data& data) {
   }
   while (entropy_.size() < data.human_entropy.size()) {
     auto* p = new QCustomPlot(plots_page_);
-    p->setMinimumSize(320, 220);
     plots_page_->layout()->addWidget(p);
     entropy_.push_back(p);
   }
+  // Room for every object's pair of bars and its name under them.
+  const int width = std::max(320, 120 + 64 * static_cast<int>(data.objects.size()));
+  for (QCustomPlot* p : entropy_) p->setMinimumSize(width, 240);
   for (std::size_t t = 0; t < entropy_.size(); ++t) {
     plotEntropy(entropy_[t], data, static_cast<int>(t));
   }

@@ -5,6 +5,7 @@
 
 #include <qcustomplot.h>
 #include <QFileInfo>
+#include <QFontMetrics>
 #include <QSvgGenerator>
 #include <QTableWidget>
 
@@ -53,6 +54,19 @@ void setTitle(QCustomPlot* plot, const QString& text) {
 
 double finiteOr(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
+// Whether the x tick labels, one per object, would leave less than a space between neighbours
+// across the plot's width (its minimum width when not laid out yet).
+bool labelsCrowd(QCustomPlot* plot, const std::vector<std::string>& labels) {
+  const QFontMetrics fm(plot->xAxis->tickLabelFont());
+  int widest = 0;
+  for (const auto& l : labels) {
+    widest = std::max(widest, fm.horizontalAdvance(QString::fromStdString(l)));
+  }
+  const int width = std::max({plot->width(), plot->minimumWidth(), 320}) - 80;  // minus margins
+  const double per_label = static_cast<double>(width) / std::max<std::size_t>(1, labels.size());
+  return widest + 2 * fm.horizontalAdvance(' ') > per_label;
+}
+
 QCPBars* addBars(QCustomPlot* plot, const QVector<double>& keys, const QVector<double>& values,
                  const QVector<double>& errors, const QColor& colour, const QString& name,
                  double width) {
@@ -80,6 +94,11 @@ void validateTable1(const Table1Data& d) {
                 " trials of position error but " + std::to_string(d.orientation_error_phi.size()) +
                 " of orientation error; give both for every trial");
   }
+  if (!d.conditions.empty() && d.position_error_m.size() % d.conditions.size() != 0) {
+    throw Error("Table I: " + std::to_string(d.position_error_m.size()) + " rows for " +
+                std::to_string(d.conditions.size()) +
+                " conditions; give every condition the same number of trials");
+  }
 }
 
 void validateFig7(const Fig7Data& d) {
@@ -94,7 +113,8 @@ void validateFig7(const Fig7Data& d) {
 
 void fillTable1(QTableWidget* table, const Table1Data& d) {
   validateTable1(d);
-  const int trials = static_cast<int>(d.position_error_m.size());
+  const int trials = static_cast<int>(d.position_error_m.size());  // rows of each metric
+  const int per_condition = d.trials();
   const int cols = static_cast<int>(d.objects.size());
   table->clear();
   table->setColumnCount(cols);
@@ -103,9 +123,16 @@ void fillTable1(QTableWidget* table, const Table1Data& d) {
   for (const auto& o : d.objects) headers << QString::fromStdString(o);
   table->setHorizontalHeaderLabels(headers);
   QStringList rows;
-  for (int t = 0; t < trials; ++t) rows << QString("Position error (m), trial %1").arg(t + 1);
-  for (int t = 0; t < trials; ++t) {
-    rows << QString("Orientation error (phi, rad), trial %1").arg(t + 1);
+  for (const char* metric : {"Position error (m)", "Orientation error (phi, rad)"}) {
+    for (int r = 0; r < trials; ++r) {
+      const int t = per_condition > 0 ? r % per_condition : r;
+      const QString condition =
+          d.conditions.empty()
+              ? QString()
+              : QString::fromStdString(d.conditions[static_cast<std::size_t>(r / per_condition)]) +
+                    ", ";
+      rows << QString("%1, %2trial %3").arg(metric, condition).arg(t + 1);
+    }
   }
   table->setVerticalHeaderLabels(rows);
   for (int t = 0; t < trials; ++t) {
@@ -142,8 +169,9 @@ void plotCosine(QCustomPlot* plot, const Fig7Data& d) {
   plot->xAxis->setTicker(ticker);
   plot->xAxis->setRange(0.4, d.cosine.size() + 0.6);
   plot->yAxis->setRange(negative ? -1.0 : 0.0, 1.0);
-  plot->yAxis->setLabel("Cosine similarity (mean ± S.E.)");
-  setTitle(plot, QString("Cosine similarity of tactile descriptors, %1 vs algorithm")
+  // Short axis labels (a long one is clipped on a small plot); the rest goes in the title.
+  plot->yAxis->setLabel("Cosine similarity");
+  setTitle(plot, QString("Cosine similarity of tactile descriptors\n%1 vs algorithm, mean ± S.E.")
                      .arg(QString::fromStdString(d.reference_label)));
   plot->legend->setVisible(false);
   plot->replot();
@@ -177,9 +205,11 @@ void plotEntropy(QCustomPlot* plot, const Fig7Data& d, int trial) {
   addBars(plot, ak, av, ae, kAlgorithmColour, "Algorithm", 0.34);
   plot->xAxis->setTicker(ticker);
   plot->xAxis->setRange(0.4, d.objects.size() + 0.6);
+  // Object names side by side run together on a narrow plot: slant them when they would.
+  plot->xAxis->setTickLabelRotation(labelsCrowd(plot, d.objects) ? -45 : 0);
   plot->yAxis->setRange(0.0, top > 0.0 ? top * 1.15 : 1.0);
-  plot->yAxis->setLabel("Image entropy (bits, mean ± S.E.)");
-  setTitle(plot, QString("Tactile image entropy, trial %1").arg(trial + 1));
+  plot->yAxis->setLabel("Entropy (bits)");
+  setTitle(plot, QString("Tactile image entropy, trial %1\nmean ± S.E.").arg(trial + 1));
   plot->legend->setVisible(true);
   plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
   plot->replot();

@@ -1,9 +1,13 @@
 #include "palpate/widgets/study_controller.h"
 
+#include <algorithm>
+
 #include <QThread>
+#include <QUndoStack>
 
 #include "palpate/core/error.h"
 #include "palpate/study/backend_registry.h"
+#include "palpate/widgets/grasp_list_model.h"
 #include "palpate/widgets/subject_selection.h"
 
 namespace palpate::widgets {
@@ -184,6 +188,7 @@ TrialScene StudyController::sceneOf(std::int64_t trial_id) {
   s.algorithm_ids = std::move(o.algorithm_ids);
   s.n_a = o.n_a;
   s.picks = std::move(o.picks);
+  s.history = std::move(o.history);
   s.params = o.params;
   s.tactile_poses = std::move(o.tactile_poses);
   s.layers_note = QString::fromStdString(o.layers_note);
@@ -228,6 +233,65 @@ void StudyController::commitSubjectEvent(std::int64_t trial_id, const SubjectEve
   } catch (const Error& err) {
     emit failed(trial_id, QString::fromUtf8(err.what()));
   }
+}
+
+bool StudyController::recordSubjectModeChange(std::int64_t trial_id, bool left, int picks) {
+  if (busy_) {
+    emit failed(trial_id, "the study is busy; leaving subject mode was not recorded");
+    return false;
+  }
+  try {
+    workflow_->recordSubjectModeChange(trial_id, left, picks);
+    return true;
+  } catch (const Error& err) {
+    emit failed(trial_id, QString::fromUtf8(err.what()));
+    return false;
+  }
+}
+
+namespace {
+// Whether applying `done` to an empty selection gives exactly `picks` (as a set).
+bool leadsTo(const std::vector<study::PickChange>& done, std::vector<int> picks) {
+  std::vector<int> state;
+  for (const auto& c : done) {
+    const auto it = std::find(state.begin(), state.end(), c.grasp_id);
+    if (c.picked == (it != state.end())) return false;
+    c.picked ? state.push_back(c.grasp_id) : static_cast<void>(state.erase(it));
+  }
+  std::sort(state.begin(), state.end());
+  std::sort(picks.begin(), picks.end());
+  return state == picks;
+}
+}  // namespace
+
+void restoreSelection(SubjectSelection& selection, const study::SubjectHistory& history,
+                      const std::vector<int>& picks) {
+  GraspListModel* model = selection.model();
+  auto rowOf = [model](int id) {
+    const int row = model->rowOfId(id);
+    if (row < 0) {
+      throw Error("resuming the selection: grasp " + std::to_string(id) +
+                  " of the stored picks is not in the trial's pool; the store and the pool "
+                  "disagree (run `palpate study verify`)");
+    }
+    return row;
+  };
+  const int target = selection.target();
+  bool ok = leadsTo(history.done, picks);
+  // The done changes from an empty selection, then the undone ones applied and undone again:
+  // the undo stack ends where the subject stood, with the same redo steps above it.
+  for (std::size_t i = 0; ok && i < history.done.size(); ++i) {
+    ok = selection.toggle(rowOf(history.done[i].grasp_id));
+  }
+  std::size_t redone = 0;
+  for (; ok && redone < history.undone.size(); ++redone) {
+    ok = selection.toggle(rowOf(history.undone[redone].grasp_id));
+  }
+  for (std::size_t i = 0; ok && i < redone; ++i) ok = selection.undo();
+  if (ok) return;
+  selection.begin(target);  // the picks alone
+  for (int id : picks) selection.toggle(rowOf(id));
+  selection.undoStack()->clear();
 }
 
 }  // namespace palpate::widgets

@@ -35,6 +35,21 @@ Table1Data table1FromStudy(const study::TableOne& table, const std::string& cond
   return d;
 }
 
+Table1Data table1AllConditions(const study::TableOne& table) {
+  Table1Data all;
+  for (const auto& o : table.objects) all.objects.push_back(o.abbreviation);
+  for (const std::string& condition : table.conditions) {
+    const Table1Data one = table1FromStudy(table, condition);
+    all.conditions.push_back(study::conditionLabel(condition));
+    all.position_error_m.insert(all.position_error_m.end(), one.position_error_m.begin(),
+                                one.position_error_m.end());
+    all.orientation_error_phi.insert(all.orientation_error_phi.end(),
+                                     one.orientation_error_phi.begin(),
+                                     one.orientation_error_phi.end());
+  }
+  return all;
+}
+
 Fig7Data fig7FromStudy(const std::vector<study::Fig7Row>& rows,
                        const std::vector<study::ObjectColumn>& objects, int trials,
                        const std::string& condition) {
@@ -66,7 +81,12 @@ StudyResults loadStudyResults(const study::SessionStore& store, const std::strin
                               const study::AnalysisOptions& options) {
   const study::ConditionResults c = study::loadConditionResults(store, condition, options);
   StudyResults r;
-  r.table1 = table1FromStudy(c.table, condition);
+  if (c.table.conditions.empty()) {  // no results yet: the compared condition's empty rows
+    r.table1 = table1FromStudy(c.table, condition);
+    r.table1.conditions = {study::conditionLabel(condition)};
+  } else {
+    r.table1 = table1AllConditions(c.table);
+  }
   r.fig7 = fig7FromStudy(c.fig7, c.objects, c.trials, condition);
   r.records = c.records;
   return r;

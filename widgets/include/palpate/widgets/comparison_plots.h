@@ -12,13 +12,23 @@ namespace palpate::widgets {
 // The paper's comparison figures as plain data (filled from the study's analysis, which
 // uses core's metrics). NaN = missing (shown as "-" / no bar).
 
-// Table I: objects as columns, trials as rows; position error (m) and orientation error phi
-// (eq. 3, rad) of the algorithm's grasps to the nearest human grasp, averaged per object x trial.
+// Table I: objects as columns, (condition, trial) as rows; position error (m) and orientation
+// error phi (eq. 3, rad) of each condition's grasps to the nearest human grasp, averaged per
+// object x trial.
 struct Table1Data {
   std::vector<std::string> objects;  // column headers (abbreviations, e.g. "ap", "box")
-  // [trial][object]; every row has objects.size() entries.
+  // The conditions' labels as the CLI report names them ("Ours", "Random from pool", ...;
+  // study::conditionLabel); empty = one condition, not named.
+  std::vector<std::string> conditions;
+  // [row][object], rows condition-major: condition c, trial t is row c * trials() + t; every
+  // row has objects.size() entries.
   std::vector<std::vector<double>> position_error_m;
   std::vector<std::vector<double>> orientation_error_phi;
+
+  int trials() const {
+    const std::size_t c = conditions.empty() ? 1 : conditions.size();
+    return static_cast<int>(position_error_m.size() / c);
+  }
 };
 
 struct MeanSe {
@@ -43,7 +53,8 @@ void validateTable1(const Table1Data& data);
 void validateFig7(const Fig7Data& data);
 
 // Fills a QTableWidget in the paper's layout: columns = objects; rows = "Position error (m),
-// trial t" for every trial, then "Orientation error (phi, rad), trial t".
+// CONDITION, trial t" for every condition and trial (", trial t" alone without conditions), then
+// the same for "Orientation error (phi, rad)".
 void fillTable1(QTableWidget* table, const Table1Data& data);
 
 // Fig. 7 left: one bar per trial with QCPErrorBars; y in [0, 1] when all means are >= 0.

@@ -3,17 +3,21 @@
 #include <array>
 
 #include <Eigen/Core>
+#include <QRectF>
 #include <QWidget>
 
 #include "palpate/core/tactile_data.h"
+
+class QPainter;
 
 namespace palpate::widgets {
 
 // The pressure images of both tactile pads (core's PadGeometry: 10 x 18 taxels each) as heat maps
 // side by side, updated after every probe or for a probe chosen in the operator's list. Colour
 // scale: the sensor's fixed range, 0-5 psi = 0-34.47 kPa (PadGeometry::max_pressure_kpa, the
-// limits the entropy quantizes with, eq. 5-6). A taxel without a reading (NaN) is grey; a probe's
-// contact taxels are outlined.
+// limits the entropy quantizes with, eq. 5-6), drawn under the images with ticks in psi above
+// and kPa below. A taxel without a reading (NaN) is grey; a probe's contact taxels are outlined.
+// At its minimum size each image is at least 110 x 60 px.
 class PadView : public QWidget {
   Q_OBJECT
  public:
@@ -37,12 +41,24 @@ class PadView : public QWidget {
   // The taxel (row, col) under a contact point in the pad frame (m); (-1, -1) outside the pad.
   static std::array<int, 2> taxelOf(const Eigen::Vector3d& point, const PadGeometry& geometry);
 
-  QSize sizeHint() const override { return {360, 170}; }
+  QSize sizeHint() const override { return {400, 230}; }
+  QSize minimumSizeHint() const override { return {kMinWidth, kMinHeight}; }
+  // Where pad `pad`'s image and the colour scale are drawn at the widget's current size.
+  QRectF imageRect(int pad) const;
+  QRectF scaleRect() const;
 
  protected:
   void paintEvent(QPaintEvent* event) override;
 
  private:
+  static constexpr int kMinWidth = 270, kMinHeight = 200;
+  struct Layout {
+    double caption_h = 0, label_y = 0, image_y = 0, cell = 1, scale_y = 0;
+  };
+  Layout layoutFor(int width, int height) const;
+  void paintPad(QPainter& p, int pad, const QRectF& image, double label_y) const;
+  void paintScale(QPainter& p, const QRectF& bar) const;
+
   PadGeometry geometry_;
   std::array<Eigen::MatrixXd, 2> pads_;
   std::array<Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>, 2> contacts_;

@@ -13,6 +13,7 @@
 #include "palpate/core/types.h"
 #include "palpate/study/operator_workflow.h"
 #include "palpate/study/session_store.h"
+#include "palpate/study/subject_record.h"
 #include "palpate/study/trial_backend.h"
 #include "palpate/widgets/camera_pose.h"
 #include "palpate/widgets/point_layers.h"
@@ -37,7 +38,18 @@ struct TrialScene {
   std::vector<int> algorithm_ids;  // hidden from the subject
   int n_a = 0;
   std::vector<int> picks;  // the subject's committed picks (after a resume), in order
+  study::SubjectHistory history;  // while picking: their undo / redo history, from the store
 };
+
+class SubjectSelection;
+// Puts a resumed selection back into `selection` (begun, no picks yet): the picks and the
+// undo / redo history the store's events leave (study::subjectHistory), so Undo and Redo work as
+// before the restart. Each step goes through SubjectSelection, so it emits events: the caller
+// must not commit them. When the history does not lead to `picks` (a store of an older version
+// without redo flags or with events this build cannot replay), only the picks are restored and
+// the history starts empty. Throws palpate::Error for a grasp id not in the selection's pool.
+void restoreSelection(SubjectSelection& selection, const study::SubjectHistory& history,
+                      const std::vector<int>& picks);
 
 // A study backend opened for the GUI: makeTrialBackend(name of the study's backend); only when
 // that throws (not registered in this build) the "fake" backend, with `note` saying so.
@@ -94,6 +106,10 @@ class StudyController : public QObject {
   // re-applied select / deselect, view change with the camera pose, confirm). Emits failed()
   // with the store's message when it refuses (e.g. confirm with the wrong count).
   void commitSubjectEvent(std::int64_t trial_id, const SubjectEvent& event);
+  // The operator took the view from the subject during the selection (left) or handed it back
+  // (OperatorWorkflow::recordSubjectModeChange). False, with failed(), when the store refuses or
+  // a job owns it.
+  bool recordSubjectModeChange(std::int64_t trial_id, bool left, int picks);
 
  signals:
   void progress(double fraction, const QString& text);

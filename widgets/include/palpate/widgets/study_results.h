@@ -13,11 +13,16 @@ namespace palpate::widgets {
 // widgets draw: one compared condition against the human reference, objects in study-file order,
 // trials 1..n. Cells nobody did are NaN ("-" / no bar).
 Table1Data table1FromStudy(const study::TableOne& table, const std::string& condition);
+// Every condition of the table, each labelled as the CLI report labels it
+// (study::conditionLabel: "Ours", "Random from pool", "Top-ranked from pool"), in the table's
+// condition order.
+Table1Data table1AllConditions(const study::TableOne& table);
 Fig7Data fig7FromStudy(const std::vector<study::Fig7Row>& rows,
                        const std::vector<study::ObjectColumn>& objects, int trials,
                        const std::string& condition);
 
-// Both, from study::loadConditionResults on a store (read-only use).
+// Both, from study::loadConditionResults on a store (read-only use): Table I of every
+// condition, Fig. 7 of `condition`.
 struct StudyResults {
   Table1Data table1;
   Fig7Data fig7;
