@@ -65,6 +65,15 @@ target_compile_definitions(palpate_app_tests PRIVATE PALPATE_CMAKE="${CMAKE_COMM
                            PALPATE_BUILD_DIR="${CMAKE_BINARY_DIR}")
 if(PALPATE_BUILD_GUI)
   palpate_add_test_suite(widgets palpate::widgets palpate::study_sim Qt5::Test)
+  # The main window's tests (test_main_window.cpp) build the desktop tool's window itself; its
+  # resource paths come from tests/widgets/gui_resources_util.cpp (the source tree's resources/).
+  target_sources(palpate_widgets_tests PRIVATE
+    ${CMAKE_SOURCE_DIR}/app/src/gui_main_window.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_study.cpp
+    ${CMAKE_SOURCE_DIR}/app/src/gui_subject_mode.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_inputs.cpp)
+  target_include_directories(palpate_widgets_tests PRIVATE ${CMAKE_SOURCE_DIR}/app/src)
+  target_compile_definitions(palpate_widgets_tests PRIVATE
+    PALPATE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
+  set_target_properties(palpate_widgets_tests PROPERTIES AUTOMOC ON)
 endif()
 
 if(PALPATE_BUILD_BENCH)

@@ -5,13 +5,16 @@
 #include <iostream>
 
 #include <QAction>
+#include <QDateTime>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QLabel>
 #include <QListWidget>
 #include <QMenuBar>
 #include <QPainter>
+#include <QScrollArea>
 #include <QStatusBar>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <nlohmann/json.hpp>
 
@@ -41,16 +44,24 @@ namespace {
 // Fig. 6 shows a football; the bundled YCB mini soccer ball is the same kind of object.
 const char* kDefaultObject = "objects/ycb/053_mini_soccer_ball.ply";
 
-QDockWidget* dock(QMainWindow* window, const QString& title, QWidget* content,
-                  Qt::DockWidgetArea area) {
+}  // namespace
+
+// Every operator dock scrolls (its content keeps its own minimum size inside) and closes; the
+// View menu opens it again. So the window's minimum size stays small whatever the docks hold.
+QDockWidget* operatorDock(QMainWindow* window, const QString& title, QWidget* content,
+                          Qt::DockWidgetArea area) {
+  auto* scroll = new QScrollArea(window);
+  scroll->setWidget(content);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
   auto* d = new QDockWidget(title, window);
   d->setObjectName(title);
-  d->setWidget(content);
-  d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  d->setWidget(scroll);
+  d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                 QDockWidget::DockWidgetClosable);
   window->addDockWidget(area, d);
   return d;
 }
-}  // namespace
 
 MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     : QMainWindow(parent), options_(options) {
@@ -72,17 +83,24 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
 
   subject_panel_ = new widgets::SubjectPanel(selection_, this);
   layer_panel_ = new widgets::LayerPanel(view_, this);
-  events_ = new QListWidget(this);
-  events_->setObjectName("eventLog");
   comparison_ = new widgets::ComparisonPanel(this);
-  subject_dock_ = dock(this, "Your task", subject_panel_, Qt::RightDockWidgetArea);
-  layer_dock_ = dock(this, "Layers", layer_panel_, Qt::LeftDockWidgetArea);
-  events_dock_ = dock(this, "Events (to the session store)", events_, Qt::RightDockWidgetArea);
-  comparison_dock_ = dock(this, "Comparison", comparison_, Qt::BottomDockWidgetArea);
+  // The subject's panel: fixed width, never closed, moved or floated (the subject uses it).
+  subject_dock_ = new QDockWidget("Your task", this);
+  subject_dock_->setObjectName("Your task");
+  subject_dock_->setWidget(subject_panel_);
+  subject_dock_->setFeatures(QDockWidget::NoDockWidgetFeatures);
+  addDockWidget(Qt::RightDockWidgetArea, subject_dock_);
+  layer_dock_ = operatorDock(this, "Layers", layer_panel_, Qt::LeftDockWidgetArea);
+  events_dock_ = operatorDock(this, "Events (to the session store)", buildEventLog(),
+                              Qt::RightDockWidgetArea);
+  tabifyDockWidget(subject_dock_, events_dock_);
+  comparison_dock_ = operatorDock(this, "Comparison", comparison_, Qt::BottomDockWidgetArea);
   comparison_dock_->setVisible(false);
   inspector_ = new widgets::SupervoxelInspector(this);
-  inspector_dock_ = dock(this, "Supervoxel inspector", inspector_, Qt::LeftDockWidgetArea);
+  inspector_dock_ = operatorDock(this, "Supervoxel inspector", inspector_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(layer_dock_, inspector_dock_);
   inspector_dock_->setVisible(false);
+  QTimer::singleShot(0, subject_dock_, &QWidget::raise);  // once the tabs exist
   // A click inspects the supervoxel under it (operator, inspector open).
   connect(view_, &widgets::CloudView::clicked, this, [this](const QPointF& pos) {
     if (subject_mode_ || !inspector_dock_->isVisible()) return;
@@ -117,6 +135,12 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
           });
   connect(subject_panel_, &widgets::SubjectPanel::poolOpacityChanged, view_,
           &widgets::CloudView::setPoolOpacity);
+  connect(subject_panel_, &widgets::SubjectPanel::resetViewRequested, view_,
+          &widgets::CloudView::resetView);
+  // A row of the pick list under the pointer highlights its grasp as hovering it in the view
+  // does. (The integrator may route this to CloudView's own highlight once it has one.)
+  connect(subject_panel_, &widgets::SubjectPanel::graspHovered, this,
+          [this](int grasp_id) { model_->setHoveredRow(model_->rowOfId(grasp_id)); });
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::recordEvent);
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::onSubjectEvent);
   connect(selection_, &widgets::SubjectSelection::refused, this,
@@ -174,18 +198,47 @@ void MainWindow::buildMenus() {
   view->addAction(
       "Full screen", this, [this] { isFullScreen() ? showNormal() : showFullScreen(); },
       QKeySequence::FullScreen);
-  view->addAction("Comparison", this, [this] { comparison_dock_->setVisible(!subject_mode_); });
-  view->addAction("Supervoxel inspector", this, [this] {
-    inspector_dock_->setVisible(!subject_mode_);
+  view->addSeparator();
+  // Every dock opens and closes here (the study's dock is added once a study is open).
+  for (QDockWidget* d : {subject_dock_, layer_dock_, events_dock_, comparison_dock_,
+                         inspector_dock_}) {
+    view->addAction(d->toggleViewAction());
+  }
+  connect(inspector_dock_->toggleViewAction(), &QAction::toggled, this, [this](bool on) {
     // File mode computes on demand; a study trial brings its map along.
-    if (!inspector_->map() && view_->cloud()) inspector_->setCloud(view_->cloud());
+    if (on && !inspector_->map() && view_->cloud()) inspector_->setCloud(view_->cloud());
   });
+  view_menu_ = view;
+}
+
+QWidget* MainWindow::buildEventLog() {
+  auto* box = new QWidget(this);
+  auto* layout = new QVBoxLayout(box);
+  layout->setContentsMargins(0, 0, 0, 0);
+  events_ = new QListWidget(box);
+  events_->setObjectName("eventLog");
+  auto* hidden = new QLabel(
+      "The subject's selection is unfinished: their picks and events are hidden until they "
+      "confirm.",
+      box);
+  hidden->setObjectName("eventsHidden");
+  hidden->setWordWrap(true);
+  hidden->setVisible(false);
+  events_hidden_ = hidden;
+  layout->addWidget(hidden);
+  layout->addWidget(events_, 1);
+  return box;
 }
 
 void MainWindow::showMessage(const QString& text, bool error) {
   // Said once on the terminal, however often the window repeats it.
   if (error && text != last_error_) std::cerr << "palpate: " << text.toStdString() << "\n";
   if (error) last_error_ = text;
+  if (subject_mode_) {
+    // In the task panel's fixed-height line: a banner above the view would resize it.
+    subject_panel_->setNotice(text);
+    return;
+  }
   message_->setText(text);
   message_->setStyleSheet(error ? "QLabel { background: #fbe3e3; color: #7a1010; padding: 6px; }"
                                 : "QLabel { background: #e8f1fb; padding: 6px; }");
@@ -288,6 +341,7 @@ void MainWindow::startPractice() {
     const LoadedCloud loaded =
         loadCloud((std::filesystem::path(samplesDir()) / kDefaultObject).string());
     scene_trial_ = 0;  // no trial: the subject's actions go nowhere
+    selection_trial_ = 0;
     practice_ = true;
     view_->setCloud(loaded.cloud);
     view_->setTactilePoses({});
@@ -302,45 +356,11 @@ void MainWindow::startPractice() {
   }
 }
 
-void MainWindow::setSubjectMode(bool subject) {
-  subject_mode_ = subject;
-  // The subject sees the object and the pool only (paper IV): no algorithm picks, no layers.
-  layer_dock_->setVisible(!subject);
-  events_dock_->setVisible(!subject);
-  menuBar()->setVisible(!subject);
-  statusBar()->setVisible(!subject);  // it names the study, the backend and n_a's source
-  if (operator_dock_) operator_dock_->setVisible(!subject);
-  if (subject) {
-    comparison_dock_->setVisible(false);
-    inspector_dock_->setVisible(false);
-  }
-  view_->setOverlayVisible(Overlay::kAlgorithmPicks, !subject);
-  view_->setOverlayVisible(Overlay::kTactilePoses, !subject);
-  view_->setOverlayVisible(Overlay::kColorBar, !subject);
-  if (subject && view_->colorLayer() != ColorLayer::kRgb) view_->setColorLayer(ColorLayer::kRgb);
-  setWindowTitle(subject ? "Palpate: choose grasps" : "Palpate: operator");
-  if (operator_panel_) {
-    operator_panel_->setSubjectActive(subject);
-    if (!subject) operator_panel_->refresh();
-    // Back from a practice trial: the operator's trial comes back into the view.
-    if (!subject && practice_ && study_ && !study_->busy() && operator_panel_->currentTrial()) {
-      practice_ = false;
-      try {
-        if (study_->store().trial(operator_panel_->currentTrial()).step >=
-            study::TrialStep::kSubject) {
-          study_->showTrial(operator_panel_->currentTrial());
-        }
-      } catch (const Error& e) {
-        showMessage(e.what(), true);
-      }
-    }
-  }
-  layer_panel_->refresh();
-}
-
 void MainWindow::recordEvent(const widgets::SubjectEvent& e) {
   if (restoring_) return;  // committed picks replayed into the model are not new events
-  QString text = QString("%1").arg(study::toString(e.kind));
+  // With the time (UTC, as the store's events and the exports have it).
+  QString text = QDateTime::currentDateTimeUtc().toString("HH:mm:ss.zzz") + "  " +
+                 QString(study::toString(e.kind));
   if (e.grasp_id >= 0)
     text += QString(" grasp %1 -> %2").arg(e.grasp_id).arg(e.picked ? "picked" : "unpicked");
   text += QString("  [%1 picked]").arg(e.picks.size());

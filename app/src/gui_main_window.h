@@ -1,15 +1,21 @@
 #pragma once
 
 #include <fstream>
+#include <functional>
+#include <map>
 #include <memory>
+#include <vector>
 
 #include <QMainWindow>
 
 #include "gui_main.h"
+#include "palpate/widgets/camera_pose.h"
 
+class QCloseEvent;
 class QDockWidget;
 class QLabel;
 class QListWidget;
+class QMenu;
 
 namespace palpate::widgets {
 class CloudView;
@@ -27,6 +33,10 @@ struct SubjectEvent;
 
 namespace palpate::app {
 
+// A dock of the operator's: its content in a scroll area, closable, listed in the View menu.
+QDockWidget* operatorDock(QMainWindow* window, const QString& title, QWidget* content,
+                          Qt::DockWidgetArea area);
+
 // The desktop tool's window: the 3D view in the middle; the subject's panel; in operator mode also
 // the study (navigator, pipeline, execution, pads), the layer toggles, the supervoxel inspector,
 // the event log and the comparison (Table I, Fig. 7). Subject mode shows the object and the pool
@@ -41,7 +51,12 @@ class MainWindow : public QMainWindow {
 
   // Loads what the options name; a failure is shown in the window's message bar, not thrown.
   void start();
-  void setSubjectMode(bool subject);
+  // Hands the view to the subject or takes it back. Taking it back while the subject is still
+  // picking asks the operator first (a protocol deviation, recorded in the store; gui_subject_mode.cpp
+  // and docs/operator_view.md "Leaving subject mode"). Returns false when the operator declined.
+  bool setSubjectMode(bool subject);
+  // How the operator is asked (tests answer for them); the argument is the question's text.
+  void setLeaveConfirmation(std::function<bool(const QString&)> ask) { ask_leave_ = std::move(ask); }
   // Either path may be empty.
   void saveScreenshots(const std::string& window_png, const std::string& view_png);
 
@@ -51,6 +66,12 @@ class MainWindow : public QMainWindow {
   widgets::OperatorPanel* operatorPanel() const { return operator_panel_; }
   widgets::SupervoxelInspector* inspector() const { return inspector_; }
   widgets::ComparisonPanel* comparison() const { return comparison_; }
+  widgets::SubjectPanel* subjectPanel() const { return subject_panel_; }
+  QListWidget* eventLog() const { return events_; }
+  QDockWidget* comparisonDock() const { return comparison_dock_; }
+  QDockWidget* inspectorDock() const { return inspector_dock_; }
+  // The subject's selection of a study trial is running (begun, not confirmed, not practice).
+  bool selectionRunning() const;
   bool subjectMode() const { return subject_mode_; }
   bool autoRunning() const { return auto_running_; }
 
@@ -59,9 +80,19 @@ class MainWindow : public QMainWindow {
   // run failed.
   void autoRunDone();
 
- public:
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
  private:
   void buildMenus();
+  QWidget* buildEventLog();
+  // gui_subject_mode.cpp
+  bool confirmLeavingSubject();
+  void recordModeChange(bool left);
+  void applyMode(bool subject);
+  void hideUnfinishedPicks();
+  void returnToSubject(qint64 trial_id);
+  std::vector<QDockWidget*> operatorDocks() const;
   void showMessage(const QString& text, bool error);
   void recordEvent(const widgets::SubjectEvent& event);
   void loadInputs();
@@ -82,6 +113,7 @@ class MainWindow : public QMainWindow {
   widgets::ComparisonPanel* comparison_;
   QListWidget* events_;
   QLabel* message_;
+  QMenu* view_menu_ = nullptr;
   QDockWidget* subject_dock_;
   QDockWidget* layer_dock_;
   QDockWidget* events_dock_;
@@ -92,15 +124,22 @@ class MainWindow : public QMainWindow {
   widgets::StudyController* study_ = nullptr;  // study mode only
   widgets::OperatorPanel* operator_panel_ = nullptr;
   qint64 scene_trial_ = 0;  // the trial whose scene the view shows
-  bool restoring_ = false;
+  qint64 selection_trial_ = 0;  // the trial whose selection the subject panel runs (0: none)
+  bool restoring_ = false;  // replaying committed picks into the model: not new events
   bool auto_running_ = false;
+  bool results_shown_ = false;  // the comparison dock was opened for the first results
   QString last_error_;  // printed on stderr already
-  bool practice_ = false;
-  qint64 hand_when_loaded_ = 0;  // hand this trial to the subject once its scene arrives  // the
-                                 // view holds a practice trial (nothing is recorded)  // replaying
-                                 // committed picks into the model: not new events
+  bool practice_ = false;  // the view holds a practice trial (nothing is recorded)
+  qint64 hand_when_loaded_ = 0;  // hand this trial to the subject once its scene arrives
   std::ofstream events_out_;
   bool subject_mode_ = false;
+  std::function<bool(const QString&)> ask_leave_;
+  // The trial whose selection the operator interrupted (0: none) and the subject's camera then.
+  qint64 interrupted_trial_ = 0;
+  widgets::CameraPose interrupted_camera_;
+  // Which operator docks were open when the view went to the subject (restored on return).
+  std::map<QDockWidget*, bool> operator_docks_;
+  QWidget* events_hidden_ = nullptr;  // shown instead of the log while picks are hidden
 };
 
 }  // namespace palpate::app

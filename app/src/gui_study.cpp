@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include <QAction>
 #include <QDockWidget>
+#include <QMenu>
 #include <QPushButton>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -59,12 +61,10 @@ void MainWindow::openStudy() {
     const QString backend_name = QString::fromStdString(backend.backend->name());
     study_ = new widgets::StudyController(std::move(store), std::move(backend.backend), this);
     operator_panel_ = new widgets::OperatorPanel(study_, this);
-    operator_dock_ = new QDockWidget("Study", this);
-    operator_dock_->setObjectName("Study");
-    operator_dock_->setWidget(operator_panel_);
-    operator_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-    addDockWidget(Qt::LeftDockWidgetArea, operator_dock_);
+    operator_dock_ = operatorDock(this, "Study", operator_panel_, Qt::LeftDockWidgetArea);
     tabifyDockWidget(operator_dock_, layer_dock_);
+    tabifyDockWidget(operator_dock_, inspector_dock_);
+    if (view_menu_) view_menu_->addAction(operator_dock_->toggleViewAction());
     QTimer::singleShot(0, operator_dock_, &QWidget::raise);  // once the tabs exist
 
     connect(operator_panel_, &widgets::OperatorPanel::trialChosen, this, [this](qint64 id) {
@@ -151,13 +151,20 @@ void MainWindow::showTrialScene(const widgets::TrialScene& scene) {
     const study::TrialRow t = study_->store().trial(scene.trial_id);
     if (t.step == study::TrialStep::kSubject && scene.n_a > 0) {
       selection_->begin(scene.n_a);
-      // The picks already committed (a resumed trial) go back into the model, not the store.
+      selection_trial_ = scene.trial_id;
+      // The picks already committed (a resumed trial) and their undo / redo history go back into
+      // the model and the undo stack, not to the store.
       restoring_ = true;
-      for (int id : scene.picks) selection_->toggle(model_->rowOfId(id));
+      try {
+        widgets::restoreSelection(*selection_, scene.history, scene.picks);
+      } catch (...) {
+        restoring_ = false;
+        throw;
+      }
       restoring_ = false;
-      selection_->undoStack()->clear();
       view_->setPickingEnabled(true);
     } else {
+      selection_trial_ = 0;
       for (int id : scene.picks) model_->setSubjectPicked(model_->rowOfId(id), true);
       view_->setPickingEnabled(false);
     }
@@ -193,9 +200,7 @@ void MainWindow::handToSubject(qint64 trial_id) {
     return;
   }
   showMessage({}, false);
-  setSubjectMode(true);
-  // The view grows when the operator's docks go: frame the object again once laid out.
-  QTimer::singleShot(0, view_, &widgets::CloudView::resetView);
+  returnToSubject(trial_id);
 }
 
 void MainWindow::onSubjectEvent(const widgets::SubjectEvent& e) {
@@ -209,6 +214,8 @@ void MainWindow::onSubjectEvent(const widgets::SubjectEvent& e) {
     showMessage("Thank you: your choice is recorded. Please hand the screen back to the operator.",
                 false);
     operator_panel_->refresh();
+    layer_panel_->refresh();
+    hideUnfinishedPicks();  // finished: nothing is hidden from the operator any more
   }
 }
 
@@ -221,7 +228,15 @@ void MainWindow::refreshResults() {
     const widgets::StudyResults r = widgets::loadStudyResults(study_->store(), "algorithm", ao);
     comparison_->setTable1(r.table1);
     comparison_->setFig7(r.fig7);
-    if (r.records > 0) comparison_dock_->setVisible(!subject_mode_);
+    // Opened once, when the first results arrive; after that the operator decides (View menu).
+    if (r.records > 0 && !results_shown_) {
+      results_shown_ = true;
+      if (subject_mode_) {
+        operator_docks_[comparison_dock_] = true;
+      } else {
+        comparison_dock_->setVisible(true);
+      }
+    }
   } catch (const Error& e) {
     statusBar()->showMessage(QString("Results: %1").arg(e.what()), 8000);
   }

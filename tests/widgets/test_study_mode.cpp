@@ -186,9 +186,11 @@ TEST(StudyMode, SubjectClicksAreCommittedToTheStoreInOrder) {
   EXPECT_EQ(selection.pickedCount(), n_a - 1);
   // Undo brings it back.
   QTest::mouseClick(panel.undoButton(), Qt::LeftButton);
-  want.push_back({SubjectEventKind::kUndo, -1});
+  // Stored with the grasp whose deselect it reverts.
+  want.push_back({SubjectEventKind::kUndo, model.grasps()[targets[1].first].id});
   ASSERT_TRUE(panel.confirmButton()->isEnabled());
-  QTest::mouseClick(panel.confirmButton(), Qt::LeftButton);
+  QTest::mouseClick(panel.confirmButton(), Qt::LeftButton);  // the review first
+  QTest::mouseClick(panel.reviewConfirmButton(), Qt::LeftButton);
   EXPECT_TRUE(failures.isEmpty()) << (failures.isEmpty()
                                           ? ""
                                           : failures.at(0).at(1).toString().toStdString());

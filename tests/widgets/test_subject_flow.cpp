@@ -204,7 +204,9 @@ TEST(SubjectFlow, SyntheticClicksProduceExactlyTheseEventsInOrder) {
   EXPECT_FALSE(panel.confirmButton()->isEnabled());
   QTest::mouseClick(panel.undoButton(), Qt::LeftButton);
   EXPECT_TRUE(panel.confirmButton()->isEnabled());
-  QTest::mouseClick(panel.confirmButton(), Qt::LeftButton);
+  QTest::mouseClick(panel.confirmButton(), Qt::LeftButton);  // opens the review
+  EXPECT_TRUE(panel.reviewing());
+  QTest::mouseClick(panel.reviewConfirmButton(), Qt::LeftButton);
   EXPECT_FALSE(panel.confirmButton()->isEnabled());
 
   const std::vector<Recorded> want = {

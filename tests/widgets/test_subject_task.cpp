@@ -262,14 +262,15 @@ TEST(SubjectTask, HundredPicksOnA500PoolWithClustersUndoRedoAndConfirmReachTheSt
   // Z undoes (the unpick), the Redo button redoes it (the store records the action again).
   QTest::keyClick(gl, Qt::Key_Z);
   ASSERT_TRUE(model.subjectPicked(last));
-  want.push_back({Stored::kUndo, -1});
+  want.push_back({Stored::kUndo, id(last)});  // with the grasp it re-picks
   QTest::mouseClick(panel.redoButton(), Qt::LeftButton);
   ASSERT_FALSE(model.subjectPicked(last));
   want.push_back({Stored::kDeselect, id(last)});
   pickByClicks(1);
   if (HasFatalFailure()) return;
   ASSERT_TRUE(panel.confirmButton()->isEnabled());
-  QTest::mouseClick(panel.confirmButton(), Qt::LeftButton);
+  QTest::mouseClick(panel.confirmButton(), Qt::LeftButton);  // the review, then its Confirm
+  QTest::mouseClick(panel.reviewConfirmButton(), Qt::LeftButton);
 
   EXPECT_TRUE(failures.empty()) << failures.front();
   EXPECT_EQ(trial.store->subjectEvents(trial.id), want);
