@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -140,6 +141,107 @@ void writeAtomically(const std::string& path, const json& j) {
   if (ec) throw Error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
 }
 
+// The format key: this version, or a message saying what the version that is there lacks.
+void checkFormat(const json& j, const char* expected, const std::string& file) {
+  if (j.is_object() && j.contains("format") && j.at("format") == expected) return;
+  const std::string base = std::string(expected).substr(0, std::string(expected).rfind(' '));
+  std::string problem = std::string("must be \"") + expected + "\"";
+  if (j.is_object() && j.contains("format") && j.at("format") == base + " 1") {
+    problem = "is \"" + base +
+              " 1\", the format before study_id, pressure_unit and the full-scale check: write "
+              "version 2 (docs/external_runner.md \"Format versions\" says what changed)";
+  }
+  throw fieldError(file, "format", problem);
+}
+
+// The factor from a named pressure unit to kPa, 0 when the unit is unknown.
+double kpaPerUnit(const std::string& unit) {
+  static const std::map<std::string, double> known = {
+      {"psi", 6.894757},  {"Pa", 0.001}, {"MPa", 1000.0}, {"bar", 100.0},
+      {"mbar", 0.1},      {"hPa", 0.1},  {"N/cm2", 10.0}, {"kgf/cm2", 98.0665},
+      {"mmHg", 0.133322}, {"kpa", 1.0},  {"KPa", 1.0}};
+  const auto it = known.find(unit);
+  return it == known.end() ? 0.0 : it->second;
+}
+
+// "pressure_unit": required, exactly "kPa"; another unit is refused with its conversion.
+void checkPressureUnit(const json& j, const std::string& file) {
+  const json& unit = need(j, "pressure_unit", file, "");
+  if (unit == kProbePressureUnit) return;
+  std::string problem =
+      "is " + unit.dump() + "; the pressures must be in kPa (write \"" + kProbePressureUnit + "\")";
+  if (unit.is_string()) {
+    const double f = kpaPerUnit(unit.get<std::string>());
+    if (f == 1.0) {
+      problem = "is " + unit.dump() + "; write it as \"kPa\" exactly";
+    } else if (f > 0) {
+      std::ostringstream os;
+      os << "is " << unit.dump() << "; Palpate reads kPa only: multiply every pressure by " << f
+         << " (1 " << unit.get<std::string>() << " = " << f
+         << " kPa) and write \"pressure_unit\": \"kPa\"";
+      problem = os.str();
+    }
+  }
+  throw fieldError(file, "pressure_unit", problem);
+}
+
+// A string field that must equal `expected` when given: the probe's study or trial id.
+std::string idField(const json& j, const char* key, const std::optional<std::string>& expected,
+                    const std::string& file, const std::string& what) {
+  const json& v = need(j, key, file, "");
+  if (!v.is_string()) {
+    throw fieldError(file, key,
+                     "must be text: the plan's " + std::string(key) + ", \"\" outside a study");
+  }
+  if (expected && v.get<std::string>() != *expected) {
+    throw fieldError(file, key,
+                     "is " + v.dump() + ", a probe file of another " + what + ": the plan is for " +
+                         what + " \"" + *expected + "\"");
+  }
+  return v.get<std::string>();
+}
+
+// One taxel: finite, tared (>= -1 kPa) and within the sensor's range (kPressureOverrangeFactor).
+double taxelValue(const json& j, const std::string& file, const std::string& field, int finger,
+                  int row, int col) {
+  const double v = finiteNumber(j, file, field);
+  if (v < -1.0) throw fieldError(file, field, "a tared pressure below -1 kPa");
+  const double top = kPad.max_pressure_kpa * kPressureOverrangeFactor;
+  if (v > top) {
+    std::ostringstream os;
+    os << "finger " << finger << "'s pad, row " << row << ", column " << col << ": " << v
+       << " kPa is above the sensor's full scale " << kPad.max_pressure_kpa
+       << " kPa (accepted up to " << top << " kPa); write calibrated, tared kPa (a psi value "
+       << "times 6.894757)";
+    throw fieldError(file, field, os.str());
+  }
+  return v;
+}
+
+// One frame's pressure image: kPad.rows rows of kPad.cols taxels, each checked (taxelValue).
+Eigen::MatrixXd pressureImage(const json& rows, const std::string& path, const std::string& field,
+                              int finger) {
+  if (!rows.is_array() || rows.size() != static_cast<std::size_t>(kPad.rows)) {
+    throw fieldError(path, field,
+                     "has " + std::to_string(rows.is_array() ? rows.size() : 0) +
+                         " rows; it must be " + std::to_string(kPad.rows) + " rows of " +
+                         std::to_string(kPad.cols) + " taxels (kPa)");
+  }
+  Eigen::MatrixXd image(kPad.rows, kPad.cols);
+  for (int r = 0; r < kPad.rows; ++r) {
+    const std::string fr = field + "[" + std::to_string(r) + "]";
+    if (!rows[r].is_array() || rows[r].size() != static_cast<std::size_t>(kPad.cols)) {
+      throw fieldError(path, fr,
+                       "has " + std::to_string(rows[r].is_array() ? rows[r].size() : 0) +
+                           " taxels; a row has " + std::to_string(kPad.cols));
+    }
+    for (int c = 0; c < kPad.cols; ++c) {
+      image(r, c) = taxelValue(rows[r][c], path, fr + "[" + std::to_string(c) + "]", finger, r, c);
+    }
+  }
+  return image;
+}
+
 }  // namespace
 
 std::string probeFileName(int grasp_id) { return "probe_" + std::to_string(grasp_id) + ".json"; }
@@ -172,6 +274,7 @@ void writeExecutionPlan(const std::string& path, const ExecutionPlan& plan) {
   }
   const json j = {
       {"format", kPlanFormat},
+      {"study_id", plan.study_id},
       {"trial_id", plan.trial_key},
       {"trial", plan.trial},
       {"participant", plan.participant},
@@ -181,18 +284,22 @@ void writeExecutionPlan(const std::string& path, const ExecutionPlan& plan) {
        {{"source", plan.capture_source}, {"base_from_camera", poseJson(plan.base_from_camera)}}},
       {"frames_per_pad", plan.frames},
       {"probes_dir", plan.probes_dir},
-      {"pad", {{"rows", kPad.rows}, {"cols", kPad.cols}, {"unit", "kPa"}}},
+      {"pad",
+       {{"rows", kPad.rows},
+        {"cols", kPad.cols},
+        {"unit", kProbePressureUnit},
+        {"full_scale_kpa", kPad.max_pressure_kpa},
+        {"max_accepted_kpa", kPad.max_pressure_kpa * kPressureOverrangeFactor}}},
       {"grasps", grasps}};
   writeAtomically(path, j);
 }
 
 ExecutionPlan readExecutionPlan(const std::string& path) {
   const json j = parseFile(path);
-  if (!j.is_object() || j.value("format", "") != kPlanFormat) {
-    throw fieldError(path, "format", std::string("must be \"") + kPlanFormat + "\"");
-  }
+  checkFormat(j, kPlanFormat, path);
   ExecutionPlan p;
   try {
+    p.study_id = need(j, "study_id", path, "").get<std::string>();
     p.trial_key = need(j, "trial_id", path, "").get<std::string>();
     p.trial = integerField(need(j, "trial", path, ""), path, "trial", 0,
                            std::numeric_limits<std::int64_t>::max());
@@ -250,32 +357,29 @@ void writeProbeFile(const std::string& path, const ProbeFile& probe) {
     pads.push_back({{"finger", k}, {"frames", frames}});
   }
   const ProbeObservation& o = probe.observation;
-  json j = {{"format", kProbeFormat},        {"trial_id", probe.trial_id},
-            {"grasp_id", o.grasp_id},        {"outcome", o.ok ? "ok" : "fault"},
-            {"squeezed_width_m", o.width_m}, {"pads", pads}};
+  json j = {{"format", kProbeFormat},
+            {"study_id", probe.study_id},
+            {"trial_id", probe.trial_id},
+            {"grasp_id", o.grasp_id},
+            {"outcome", o.ok ? "ok" : "fault"},
+            {"squeezed_width_m", o.width_m},
+            {"pressure_unit", kProbePressureUnit},
+            {"pads", pads}};
   if (!o.ok) j["fault"] = {{"step", o.fault_step}, {"message", o.fault}};
   if (!probe.device.is_null()) j["device"] = probe.device;
   writeAtomically(path, j);
 }
 
 ProbeFile readProbeFile(const std::string& path,
-                        const std::optional<std::string>& expected_trial_id) {
+                        const std::optional<std::string>& expected_trial_id,
+                        const std::optional<std::string>& expected_study_id) {
   const json j = parseFile(path);
   ProbeFile p;
   p.path = path;
-  if (!j.is_object() || !j.contains("format") || j.at("format") != kProbeFormat) {
-    throw fieldError(path, "format", std::string("must be \"") + kProbeFormat + "\"");
-  }
-  const json& trial = need(j, "trial_id", path, "");
-  if (!trial.is_string()) {
-    throw fieldError(path, "trial_id", "must be text: the plan's trial_id, \"\" outside a study");
-  }
-  if (expected_trial_id && trial.get<std::string>() != *expected_trial_id) {
-    throw fieldError(
-        path, "trial_id",
-        "is " + trial.dump() + ", but the plan is for trial \"" + *expected_trial_id + "\"");
-  }
-  p.trial_id = trial.get<std::string>();
+  checkFormat(j, kProbeFormat, path);
+  p.study_id = idField(j, "study_id", expected_study_id, path, "study");
+  p.trial_id = idField(j, "trial_id", expected_trial_id, path, "trial");
+  checkPressureUnit(j, path);
   if (j.contains("device")) p.device = j.at("device");
   ProbeObservation& o = p.observation;
   o.grasp_id = intField(need(j, "grasp_id", path, ""), path, "grasp_id");
@@ -291,9 +395,9 @@ ProbeFile readProbeFile(const std::string& path,
         step.is_string() && std::any_of(kProbeFaultSteps.begin(), kProbeFaultSteps.end(),
                                         [&](const char* s) { return step == s; });
     if (!known) {
-      throw fieldError(
-          path, "fault.step",
-          "is " + step.dump() + "; must be approach, close, squeeze, release or retreat");
+      throw fieldError(path, "fault.step",
+                       "is " + step.dump() +
+                           "; must be pre_grasp, approach, close, squeeze, release or retreat");
     }
     const json& message = need(fault, "message", path, "fault.");
     if (!message.is_string() || message.get<std::string>().empty()) {
@@ -329,27 +433,8 @@ ProbeFile readProbeFile(const std::string& path,
       frame.t_s = finiteNumber(need(frames[n], "t_s", path, ff + "."), path, ff + ".t_s");
       if (frame.t_s < last_t) throw fieldError(path, ff + ".t_s", "timestamps must not decrease");
       last_t = frame.t_s;
-      const json& rows = need(frames[n], "pressure_kpa", path, ff + ".");
-      if (!rows.is_array() || rows.size() != static_cast<std::size_t>(kPad.rows)) {
-        throw fieldError(path, ff + ".pressure_kpa",
-                         "has " + std::to_string(rows.is_array() ? rows.size() : 0) +
-                             " rows; it must be " + std::to_string(kPad.rows) + " rows of " +
-                             std::to_string(kPad.cols) + " taxels (kPa)");
-      }
-      for (int r = 0; r < kPad.rows; ++r) {
-        const std::string fr = ff + ".pressure_kpa[" + std::to_string(r) + "]";
-        if (!rows[r].is_array() || rows[r].size() != static_cast<std::size_t>(kPad.cols)) {
-          throw fieldError(path, fr,
-                           "has " + std::to_string(rows[r].is_array() ? rows[r].size() : 0) +
-                               " taxels; a row has " + std::to_string(kPad.cols));
-        }
-        for (int c = 0; c < kPad.cols; ++c) {
-          const std::string fc = fr + "[" + std::to_string(c) + "]";
-          const double v = finiteNumber(rows[r][c], path, fc);
-          if (v < -1.0) throw fieldError(path, fc, "a tared pressure below -1 kPa");
-          frame.pressure_kpa(r, c) = v;
-        }
-      }
+      frame.pressure_kpa = pressureImage(need(frames[n], "pressure_kpa", path, ff + "."), path,
+                                         ff + ".pressure_kpa", k);
       p.frames[k].push_back(frame);
     }
   }
@@ -380,7 +465,7 @@ ProbeFolder readProbeFolder(const std::string& dir, const ExecutionPlan& plan,
         out.unparsed.push_back(f.string());
         continue;
       }
-      ProbeFile p = readProbeFile(f.string(), plan.trial_key);
+      ProbeFile p = readProbeFile(f.string(), plan.trial_key, plan.study_id);
       const int id = p.observation.grasp_id;
       const bool planned = std::any_of(plan.grasps.begin(), plan.grasps.end(),
                                        [&](const PlannedGrasp& g) { return g.grasp_id == id; });

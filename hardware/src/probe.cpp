@@ -34,8 +34,9 @@ const char* toString(ProbeStep step) {
 
 const char* observationStepName(ProbeStep step) {
   switch (step) {
-    case ProbeStep::kPrepare:
     case ProbeStep::kPreGrasp:
+      return "pre_grasp";
+    case ProbeStep::kPrepare:
     case ProbeStep::kApproach:
       return "approach";
     case ProbeStep::kClose:

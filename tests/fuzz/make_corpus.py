@@ -267,25 +267,28 @@ def execution_files():
     # (docs/external_runner.md).
     frame = [[0.0] * 18 for _ in range(10)]
     frame[4][7] = 3.5
-    ok = {"format": "palpate probe 1", "trial_id": "T5", "grasp_id": 12, "outcome": "ok",
-          "squeezed_width_m": 0.0398,
+    ok = {"format": "palpate probe 2", "study_id": "S0123456789abcdef", "trial_id": "T5",
+          "grasp_id": 12, "outcome": "ok", "squeezed_width_m": 0.0398, "pressure_unit": "kPa",
           "pads": [{"finger": k, "frames": [{"t_s": 12.41, "pressure_kpa": frame},
                                             {"t_s": 12.42, "pressure_kpa": frame}]}
                    for k in (0, 1)],
           "device": {"outcome": "contact", "timings_ms": []}}
     write("fuzz_execution_files", "probe_ok.json", b"\0" + json.dumps(ok).encode())
-    fault = {"format": "palpate probe 1", "trial_id": "", "grasp_id": 31, "outcome": "fault",
-             "fault": {"step": "approach", "message": "arm: ACTION_ABORT (protective stop)"},
-             "squeezed_width_m": 0.0,
+    fault = {"format": "palpate probe 2", "study_id": "", "trial_id": "", "grasp_id": 31,
+             "outcome": "fault",
+             "fault": {"step": "pre_grasp", "message": "arm: ACTION_ABORT (protective stop)"},
+             "squeezed_width_m": 0.0, "pressure_unit": "kPa",
              "pads": [{"finger": 0, "frames": []}, {"finger": 1, "frames": []}]}
     write("fuzz_execution_files", "probe_fault.json", b"\0" + json.dumps(fault).encode())
     eye = [1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0]
     grasp = [1.0, 0, 0, 0.4, 0, 1.0, 0, 0.1, 0, 0, 1.0, 0.05, 0, 0, 0, 1.0]
-    plan = {"format": "palpate plan 1", "trial_id": "T5", "trial": 5, "participant": "P01",
+    plan = {"format": "palpate plan 2", "study_id": "S0123456789abcdef", "trial_id": "T5",
+            "trial": 5, "participant": "P01",
             "object": "mug", "trial_index": 0,
             "capture": {"source": "sim", "base_from_camera": eye},
-            "frames_per_pad": 10, "probes_dir": "probes",
-            "pad": {"rows": 10, "cols": 18, "unit": "kPa"},
+            "frames_per_pad": 10, "probes_dir": "/data/study.study/execution/trial_5/probes",
+            "pad": {"rows": 10, "cols": 18, "unit": "kPa", "full_scale_kpa": 34.473786,
+                    "max_accepted_kpa": 36.1974753},
             "grasps": [{"order": 0, "grasp_id": 12, "conditions": ["algorithm", "random"],
                         "base_from_grasp": grasp, "base_from_pre_grasp": grasp,
                         "base_from_retreat": grasp, "width_m": 0.04, "open_width_m": 0.05,

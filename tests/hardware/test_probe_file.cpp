@@ -81,7 +81,7 @@ TEST(ProbeFile, AFaultStaysAFaultAndIsMissingWithItsReasonInTheTactileFigures) {
   }
   const ProbeObservation o = observationOf(readProbeFile(path, std::string("T7")), ProbeParams{});
   EXPECT_FALSE(o.ok);
-  EXPECT_EQ(o.fault_step, "approach");  // the pre-grasp move, in the store's words
+  EXPECT_EQ(o.fault_step, "pre_grasp");  // the move to the pre-grasp, a step of its own
   EXPECT_THAT(o.fault, HasSubstr("workspace"));
 
   // Compared as a human set (grasp 4, faulted) against an algorithm set (grasp 3): the faulted

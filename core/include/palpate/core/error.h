@@ -13,6 +13,16 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// Not an error of the input: something the command needs is not there yet (an external runner's
+// probe files, docs/external_runner.md). Nothing is recorded as a fault; the CLI exits with
+// kExitTryAgainLater and the command can simply be run again later.
+class TryAgainLater : public Error {
+ public:
+  explicit TryAgainLater(const std::string& message) : Error(message) {}
+};
+// sysexits.h's EX_TEMPFAIL: "temporary failure, try again later" (README "Exit codes").
+inline constexpr int kExitTryAgainLater = 75;
+
 // A broken internal invariant: a bug in Palpate, never the user's fault.
 class InternalError : public std::logic_error {
  public:

@@ -108,8 +108,16 @@ std::vector<int> parseGraspIdList(const std::string& text, const std::string& wh
 // Palpate writes plan.json (what to execute, in which order), the runner writes one probe file
 // per grasp (what the pads measured). Reading validates everything and throws palpate::Error
 // naming the file, the field and the remedy.
-inline constexpr const char* kPlanFormat = "palpate plan 1";
-inline constexpr const char* kProbeFormat = "palpate probe 1";
+// Version 2 (docs/external_runner.md "Format versions"): the plan and every probe file carry the
+// study's id, a probe file says its pressure unit ("kPa"), pressures above the pad's full scale
+// are refused, probes_dir is absolute, and a fault can be at the "pre_grasp" step.
+inline constexpr const char* kPlanFormat = "palpate plan 2";
+inline constexpr const char* kProbeFormat = "palpate probe 2";
+// The one pressure unit of probe files; any other is refused with its conversion to kPa named.
+inline constexpr const char* kProbePressureUnit = "kPa";
+// Pressures up to full scale (PadGeometry::max_pressure_kpa) times this are accepted (a sensor
+// reads a little over its nominal range); anything above is not a reading of the pad.
+inline constexpr double kPressureOverrangeFactor = 1.05;
 
 struct PlannedGrasp {
   int order = 0;                                // execution order, 0-based
@@ -126,6 +134,7 @@ struct PlannedGrasp {
 };
 
 struct ExecutionPlan {
+  std::string study_id;   // the store's id (SessionStore::studyId): every probe file repeats it
   std::string trial_key;  // "T<id>": what every probe file repeats as trial_id
   std::int64_t trial = 0;
   std::string participant, object;
@@ -133,7 +142,7 @@ struct ExecutionPlan {
   std::string capture_source;
   Pose base_from_camera = Pose::Identity();
   std::vector<PlannedGrasp> grasps;  // in execution order
-  std::string probes_dir;            // where the runner writes its probe files
+  std::string probes_dir;            // where the runner writes its probe files (absolute)
   int frames = 10;                   // tactile frames to record per pad at the squeeze
 };
 
@@ -151,6 +160,7 @@ struct PadFrame {
 // writer.
 struct ProbeFile {
   std::string path;      // where it was read from
+  std::string study_id;  // the plan's study_id; "" for a probe run outside a study
   std::string trial_id;  // "T<id>" of the plan; "" for a probe run outside a study
   ProbeObservation observation;
   std::array<std::vector<PadFrame>, 2> frames;  // finger 0 and finger 1
@@ -165,12 +175,14 @@ ExecutionPlan readExecutionPlan(const std::string& path);
 
 // Writes the file atomically (a temporary file renamed). Throws palpate::Error on failure.
 void writeProbeFile(const std::string& path, const ProbeFile& probe);
-// Reads and validates one probe file (format, trial id, grasp id, outcome, fault step, width,
-// both pads, 10 x 18 finite kPa frames, tared (>= -1 kPa), with timestamps that do not decrease).
-// The trial id must be `expected_trial_id`; any trial id is accepted when it is nullopt (a probe
-// read outside a study: `palpate compare --probes`).
+// Reads and validates one probe file (format, study and trial id, grasp id, outcome, fault step,
+// width, pressure unit "kPa", both pads, 10 x 18 finite kPa frames, tared (>= -1 kPa) and at most
+// kPressureOverrangeFactor x full scale, with timestamps that do not decrease). The trial id must
+// be `expected_trial_id` and the study id `expected_study_id`; any is accepted when nullopt (a
+// probe read outside a study: `palpate compare --probes`).
 ProbeFile readProbeFile(const std::string& path,
-                        const std::optional<std::string>& expected_trial_id);
+                        const std::optional<std::string>& expected_trial_id,
+                        const std::optional<std::string>& expected_study_id = std::nullopt);
 
 // The probe files of one folder against a plan (readProbeFolder).
 struct ProbeFolder {

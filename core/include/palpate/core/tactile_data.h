@@ -45,10 +45,10 @@ struct PadObservation {
 };
 
 // The steps a probe can fail in, as the store, the probe files and the report name them (the
-// hardware's finer steps map onto these: preparing and the pre-grasp move count as "approach",
-// recording as "squeeze").
-inline constexpr std::array<const char*, 5> kProbeFaultSteps = {"approach", "close", "squeeze",
-                                                               "release", "retreat"};
+// hardware's finer steps map onto these: preparing counts as "approach", recording as
+// "squeeze"). "pre_grasp" is the move to the pre-grasp pose, before the straight approach.
+inline constexpr std::array<const char*, 6> kProbeFaultSteps = {"pre_grasp", "approach", "close",
+                                                                "squeeze",   "release",  "retreat"};
 
 // One executed grasp: the two pads' observations (pad 0 and pad 1 in the order the hardware
 // reports them; the descriptor concatenates them in that order) and whether the probe ran to its
@@ -68,6 +68,6 @@ void checkPadObservation(const PadObservation& pad, const PadGeometry& geometry,
                          const std::string& what);
 
 // A probe file (one executed grasp) is read and written by the file-format module:
-// file_formats.h, readProbeFile / writeProbeFile ("palpate probe 1").
+// file_formats.h, readProbeFile / writeProbeFile (kProbeFormat).
 
 }  // namespace palpate

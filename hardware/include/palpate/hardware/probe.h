@@ -27,7 +27,7 @@ enum class ProbeStep {
   kDone,
 };
 const char* toString(ProbeStep step);
-// The step as a ProbeObservation names where a probe faulted: "approach" (prepare, pre-grasp,
+// The step as a ProbeObservation names where a probe faulted: "pre_grasp", "approach" (prepare,
 // approach), "close", "squeeze" (squeeze, record), "release", "retreat"; kDone -> "".
 const char* observationStepName(ProbeStep step);
 
@@ -105,7 +105,7 @@ struct ProbeRig {
 // names the fault and the step.
 ProbeRecord probeGrasp(const ProbeRig& rig, const Grasp& grasp, const ProbeParams& params = {});
 
-// A probe as its probe file (file_formats.h ProbeFile, "palpate probe 1"): the record's grasp id,
+// A probe as its probe file (file_formats.h ProbeFile, kProbeFormat): the record's grasp id,
 // outcome, fault and squeezed width, each pad's recorded frames (t_s: seconds on the probe's
 // clock), and the device detail under "device" (outcome, fault code, contact flags and widths,
 // poses, step timings, per pad its pose and localized contacts in the pad, base and world frames).
