@@ -52,7 +52,7 @@ palpate_add_test_suite(hardware palpate::hardware palpate::hardware_sim)
 pkg_check_modules(GST_RTSP_SERVER REQUIRED IMPORTED_TARGET gstreamer-rtsp-server-1.0)
 target_link_libraries(palpate_hardware_tests PRIVATE PkgConfig::GST_RTSP_SERVER palpate::gstreamer)
 palpate_add_test_suite(study palpate::study palpate::study_sim palpate::study_external
-                       SLOW "^(CrashSafety|Soak)[.]")
+                       SLOW "^(CrashSafety|Soak|ReferenceRunner)[.]")
 # The study tests read stores in SQL through the library's private StoreSql (study/src).
 target_include_directories(palpate_study_tests PRIVATE ${CMAKE_SOURCE_DIR}/study/src)
 # A study captures from the wrist camera served by the hardware tests' RTSP server.

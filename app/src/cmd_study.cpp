@@ -1,6 +1,8 @@
 // palpate study new|run|resume|status|export|report|skip|redo-capture|import-probes STUDY.yaml:
 // the paper's protocol (IV) over a crash-safe session store (palpate_study).
 
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -35,7 +37,7 @@ extern "C" void onSignal(int) { g_stop.store(true); }
 struct StudyOptions {
   std::string study;        // STUDY.yaml
   std::string store;        // store folder; default STUDY.study beside the file
-  std::string backend;      // run/resume: "" = the study file's backend (sim | real), or fake
+  std::string backend;      // run/resume: "" = the study file's backend (sim), external or fake
   int unattended = 0;       // run/resume: recaptures before a failing trial is skipped
   std::string participant;  // scripted:policy | scripted:FILE
   std::string only;         // one participant code
@@ -48,8 +50,9 @@ struct StudyOptions {
   int trial = 0;
   std::string reason;
   std::string command_line;
-  std::string trial_ref;   // import-probes: the trial id ("5" or "T5", as plan.json says)
-  std::string probes_dir;  // import-probes: the runner's folder of probe files
+  std::string trial_ref;        // import-probes: the trial id ("5" or "T5", as plan.json says)
+  std::string probes_dir;       // import-probes: the runner's folder of probe files
+  OperationSettings operation;  // run/resume: --wait-s, --poll-s (not the study's identity)
 };
 
 std::string storeDir(const StudyOptions& o) {
@@ -77,8 +80,35 @@ void checkSameDefinition(const SessionStore& store, const StudyDefinition& def) 
   }
 }
 
+// The study file's operational settings with the command line's over them (study_definition.h
+// OperationSettings: they change how a run waits, not the study).
+StudyDefinition withOperationFlags(const StudyOptions& o, StudyDefinition def) {
+  if (o.operation.wait_s) def.operation.wait_s = o.operation.wait_s;
+  if (o.operation.poll_s) def.operation.poll_s = o.operation.poll_s;
+  return def;
+}
+
 std::unique_ptr<TrialBackend> makeBackend(const StudyOptions& o, const StudyDefinition& def) {
-  return makeTrialBackend(o.backend.empty() ? std::string(toString(def.backend)) : o.backend, def);
+  if (o.backend.empty() && def.backend == Backend::kReal) {
+    throw Error("'" + def.source_path +
+                "' says 'backend: real', and no backend of that name moves an arm in-process: a "
+                "real arm is moved by a runner the lab writes, with '--backend external' on every "
+                "run and resume (docs/external_runner.md)");
+  }
+  return makeTrialBackend(o.backend.empty() ? std::string(toString(def.backend)) : o.backend,
+                          withOperationFlags(o, def));
+}
+
+// "[3/24] P01 mug trial 1: done": on a terminal one line rewritten in place (\r), in a file or a
+// pipe one line each.
+bool g_progress_line_open = false;  // a \r progress line on the terminal, not ended yet
+void printProgress(std::size_t done, std::size_t total, const TrialRow& t) {
+  static const bool terminal = isatty(STDERR_FILENO) == 1;
+  g_progress_line_open = terminal;
+  std::cerr << (terminal ? "\r" : "") << "[" << done << "/" << total << "] " << t.participant << " "
+            << t.object << " trial " << t.trial_index + 1 << ": " << toString(t.status)
+            << (t.n_a ? " (n_a = " + std::to_string(t.n_a) + ")" : std::string())
+            << (terminal ? "   " : "\n") << std::flush;
 }
 
 void runOrResume(const StudyOptions& o, bool resume) {
@@ -124,14 +154,18 @@ void runOrResume(const StudyOptions& o, bool resume) {
   ro.participant = o.only;
   ro.stop = &g_stop;
   ro.unattended_attempts = o.unattended;
-  ro.progress = [](std::size_t done, std::size_t total, const TrialRow& t) {
-    std::cerr << "\r[" << done << "/" << total << "] " << t.participant << " " << t.object
-              << " trial " << t.trial_index + 1 << ": " << toString(t.status)
-              << (t.n_a ? " (n_a = " + std::to_string(t.n_a) + ")" : std::string()) << "   "
-              << std::flush;
+  ro.progress = printProgress;
+  struct EndProgressLine {  // also when the run stops with a message (a wait, an error)
+    ~EndProgressLine() {
+      if (g_progress_line_open) std::cerr << "\n";
+      g_progress_line_open = false;
+    }
   };
-  const RunSummary s = runStudy(engine, subjectFor, ro);
-  std::cerr << "\n";
+  RunSummary s;
+  {
+    EndProgressLine end_line;
+    s = runStudy(engine, subjectFor, ro);
+  }
   std::cout << (s.stopped ? "paused" : "ran") << " " << s.trials_done << " trial(s); "
             << s.trials_total - s.trials_remaining << " of " << s.trials_total << " finished, "
             << s.trials_remaining << " remaining -> " << dir
@@ -150,6 +184,16 @@ void runNew(const StudyOptions& o) {
   std::cout << "created study '" << def.title << "': " << def.objects.size() << " object(s) x "
             << def.trials_per_object << " trial(s) x " << def.participants.size()
             << " participant(s) = " << n << " trials -> " << dir << "\n";
+}
+
+// A trial at its execution step whose plan.json is in the store waits for the external runner
+// (docs/external_runner.md): the plan's path, or "" for any other trial.
+std::string waitingPlan(const SessionStore& store, const TrialRow& t) {
+  if (t.step != TrialStep::kExecute) return "";
+  const fs::path plan =
+      fs::path(store.dir()) / "execution" / ("trial_" + std::to_string(t.id)) / "plan.json";
+  std::error_code ec;
+  return fs::is_regular_file(plan, ec) ? fs::absolute(plan).lexically_normal().string() : "";
 }
 
 void runStatus(const StudyOptions& o) {
@@ -186,9 +230,18 @@ void runStatus(const StudyOptions& o) {
           if (t.step == TrialStep::kSubject) {
             cur["picks"] = replayPicks(store.subjectEvents(t.id));
           }
-          pj["current"] = cur;
           current = p.code + " " + t.object + " trial " + std::to_string(t.trial_index + 1) +
                     " at step " + toString(t.step) + " (" + toString(t.status) + ")";
+          if (const std::string plan = waitingPlan(store, t); !plan.empty()) {
+            cur["trial_id"] = t.id;
+            cur["waits_for_runner"] = {{"plan", plan},
+                                       {"probes_stored", store.probes(t.id).size()}};
+            current += "; trial " + std::to_string(t.id) +
+                       " waits for the external runner, plan '" + plan +
+                       "' (import: 'palpate study import-probes " + o.study + " --trial " +
+                       std::to_string(t.id) + " DIR', or resume with --wait-s)";
+          }
+          pj["current"] = cur;
         }
       }
     }
@@ -248,6 +301,12 @@ void runReport(const StudyOptions& o) {
   std::cout << "report: Table I with " << s.table.cells.size() << " cell(s) from " << s.records
             << " metric row(s), " << s.excluded << " left out (scripted/pilot), " << plots
             << " plot file(s) -> " << o.out << "/report.md\n";
+  if (s.records == 0 && s.excluded > 0) {
+    std::cout << "note: the filters left every metric row out: scripted participants and pilot "
+                 "data are included only with --include-scripted and --include-pilot ("
+              << (o.include_scripted ? "scripted included" : "scripted excluded") << ", "
+              << (o.include_pilot ? "pilot included" : "pilot excluded") << ")\n";
+  }
   if (o.print) {
     std::ifstream in(o.out + "/report.md");
     std::cout << "\n" << in.rdbuf();
@@ -344,7 +403,8 @@ const RegisterCommand kRegister("study", [](CLI::App& parent) {
     addStudy(run);
     run->add_option("--backend", o->backend,
                     "Trial backend: default the study file's (sim = the method on the simulated "
-                    "robot); fake = deterministic synthetic data for dry runs, not the method");
+                    "robot); external = a lab's runner moves the arm (docs/external_runner.md); "
+                    "fake = deterministic synthetic data for dry runs, not the method");
     run->add_option("--unattended", o->unattended,
                     "No operator: redo a failing trial's capture up to N times, then skip it "
                     "with the error as the reason (both recorded); 0 = stop at the error")
@@ -354,6 +414,13 @@ const RegisterCommand kRegister("study", [](CLI::App& parent) {
                     "(simulator: probes the whole pool, picks the most informative) or "
                     "scripted:PICK_FILE (recorded as scripted, left out of human analyses)");
     run->add_option("--only", o->only, "Run only this participant (pseudonymous id)");
+    run->add_option("--wait-s", o->operation.wait_s,
+                    "External backend: how long to wait for a trial's probe files (s, 0 = stop "
+                    "at once); over the study file's operation.wait_s, not part of the study")
+        ->check(CLI::Range(0.0, 86400.0));
+    run->add_option("--poll-s", o->operation.poll_s,
+                    "External backend: how often to look for probe files while waiting (s)")
+        ->check(CLI::Range(0.001, 60.0));
     run->callback([o, resume] { runOrResume(*o, resume); });
   }
 

@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
     std::cerr << "palpate: " << e.what() << "\n"
               << "  (`" << where << " --help` lists the options and their ranges)\n";
     return 2;
+  } catch (const palpate::TryAgainLater& e) {  // waiting for an input, e.g. a runner's probes
+    std::cerr << "palpate: " << e.what() << "\n";
+    return palpate::kExitTryAgainLater;
   } catch (const palpate::Error& e) {
     std::cerr << "palpate: " << e.what() << "\n";
     return 2;

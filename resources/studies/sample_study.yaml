@@ -2,11 +2,13 @@
 # file. Validate and create its store:  palpate study new resources/studies/sample_study.yaml
 # Dry run with synthetic data:          palpate study run resources/studies/sample_study.yaml \
 #                                         --backend fake --participant scripted:policy
+# One participant only: add --only P01. On a real arm: --backend external (docs/external_runner.md)
 palpate_study: 1                 # file format version
 title: "Pilot: tactile saliency vs human baseline on the bundled YCB objects"
 seed: 20260101                   # every pose, pool, control set and scripted pick derives from it
 pilot: true                      # rehearsal: left out of analyses unless --include-pilot
-backend: sim                     # sim | real
+backend: sim                     # sim = the simulated robot; a real arm: run and resume with
+                                 # --backend external and a lab's runner (docs/external_runner.md)
 # hand: ../hands/robotiq_hand_e.json   # hand geometry file; omitted = the built-in Hand-E
 trials_per_object: 2             # the paper: 2
 pose_randomization:              # object placed in a seeded random pose each trial

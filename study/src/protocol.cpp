@@ -263,6 +263,7 @@ bool ProtocolEngine::doExecute(const TrialRow& t, const std::atomic<bool>* stop)
   // The request lists every grasp of probeOrder with the sets it belongs to; those with a stored
   // probe are marked done (a resumed execution probes only the rest).
   ExecutionRequest req;
+  req.study_id = store_.studyId();
   req.trial_id = t.id;
   req.participant = t.participant;
   req.object = t.object;
@@ -378,6 +379,8 @@ TrialStep ProtocolEngine::advance(std::int64_t trial_id, const std::atomic<bool>
     auto recorded = [&](const std::function<void()>& step) {
       try {
         step();
+      } catch (const TryAgainLater&) {
+        throw;  // waiting for an input (the runner's probe files) is no fault
       } catch (const Error& e) {
         try {
           store_.recordFault(t.id, std::string(toString(t.step)) + ": " + e.what());
@@ -556,6 +559,8 @@ RunSummary runStudy(
     bool finished = false;
     try {
       finished = engine.runTrial(t->id, *subject, options.stop);
+    } catch (const TryAgainLater&) {
+      throw;  // the trial waits (an external runner): never redone or skipped for it
     } catch (const Error& e) {
       if (options.unattended_attempts <= 0) throw;
       const TrialRow now = engine.store().trial(t->id);

@@ -43,6 +43,30 @@ void writeFile(const std::string& path, const std::string& text) {
   if (!out) throw Error("cannot write '" + path + "' (disk full or read-only?)");
 }
 
+// When the filters left every metric row out: how many each filter took and the flag that
+// includes them ("" otherwise).
+std::string allLeftOutNote(const std::vector<MetricRecord>& records,
+                           const AnalysisOptions& options) {
+  std::size_t used = 0, scripted = 0, pilot = 0;
+  for (const auto& r : records) {
+    if (includedInAnalysis(r, options)) {
+      ++used;
+      continue;
+    }
+    scripted += r.subject_kind != "human" && !options.include_scripted;
+    pilot += r.pilot && !options.include_pilot;
+  }
+  if (used > 0 || records.empty()) return "";
+  std::string flags;
+  if (scripted) flags += "--include-scripted";
+  if (pilot) flags += std::string(flags.empty() ? "" : " ") + "--include-pilot";
+  return "**Every metric row was left out by the report's filters** (" + std::to_string(scripted) +
+         " of scripted participants, " + std::to_string(pilot) +
+         " of pilot data; a row can be both), so the tables below are empty: run 'palpate study "
+         "report' with " +
+         flags + " to include them.\n\n";
+}
+
 }  // namespace
 
 ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
@@ -114,6 +138,7 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
      << "; left out: " << summary.excluded << " ("
      << (options.include_scripted ? "scripted included" : "scripted excluded") << ", "
      << (options.include_pilot ? "pilot included" : "pilot excluded") << ").\n\n";
+  md << allLeftOutNote(records, options);
   if (!people) {
     md << "Reference picks: " << who << " in the subject's place, not a person.\n\n";
   }
@@ -235,13 +260,14 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
       "JOIN participants p ON p.id = t.participant_id JOIN objects o ON o.id = t.object_id "
       "JOIN pools pl ON pl.trial_id = t.id AND pl.superseded = 0 "
       "JOIN selections s ON s.pool_id = pl.id AND s.condition = 'algorithm' "
-      "ORDER BY p.position, t.sequence");
+      "WHERE t.status = 'done' ORDER BY p.position, t.sequence");
   md << "\n## n_a per trial\n\n";
   if (na.rows.empty()) {
-    md << "No trial has an algorithm selection yet.\n";
+    md << "No trial with an algorithm selection has finished yet.\n";
   } else {
     md << "The algorithm set's size before and after the study's cap on n_a "
-          "(method.selection.max_grasps; none = the paper's n_a).\n\n| participant | object | "
+          "(method.selection.max_grasps; none = the paper's n_a), for the finished trials "
+          "(an unfinished trial may still redo its capture).\n\n| participant | object | "
           "trial | n_a before cap | n_a | cap |\n|---|---|---:|---:|---:|---|\n";
     for (const auto& row : na.rows) {
       const std::int64_t n_a = std::get<std::int64_t>(row[3]);

@@ -495,6 +495,12 @@ std::string SessionStore::definitionPath() const {
 std::string SessionStore::definitionHash() const {
   return db_->execAndGet("SELECT definition_hash FROM studies WHERE id = 1").getString();
 }
+std::string SessionStore::studyId() const {
+  SQLite::Statement s(*db_, "SELECT definition_hash, created_wall FROM studies WHERE id = 1");
+  if (!s.executeStep()) throw InternalError("the study store '" + dir_ + "' has no study row");
+  const std::string key = s.getColumn(0).getString() + "|" + s.getColumn(1).getString();
+  return "S" + detail::hex64(detail::fnv1a64(key.data(), key.size()));
+}
 StudyDefinition SessionStore::definition() const {
   return parseStudyDefinition(definitionText(), definitionPath());
 }

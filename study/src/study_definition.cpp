@@ -256,6 +256,22 @@ void parsePose(const Checker& c, const YAML::Node& node, PoseRandomization& pose
   range("yaw_range_deg", pose.yaw_range_deg, 180.0);
 }
 
+OperationSettings parseOperation(const Checker& c, const YAML::Node& node) {
+  if (!node.IsMap()) c.fail(node, "operation", "expected a mapping (wait_s, poll_s)");
+  c.onlyKeys(node, "operation", {"wait_s", "poll_s"});
+  OperationSettings op;
+  for (const char* key : {"wait_s", "poll_s"}) {
+    if (!node[key]) continue;
+    const std::string field = std::string("operation.") + key;
+    const double v = c.scalar<double>(node[key], field, "a number of seconds");
+    if (const std::string bad = operationSettingProblem(key, v); !bad.empty()) {
+      c.fail(node[key], field, bad);
+    }
+    (std::string(key) == "wait_s" ? op.wait_s : op.poll_s) = v;
+  }
+  return op;
+}
+
 ObjectSpec parseObject(const Checker& c, const YAML::Node& node, std::size_t i) {
   const std::string where = "objects[" + std::to_string(i) + "]";
   if (!node.IsMap()) c.fail(node, where, "expected a mapping with name, mesh, capture");
@@ -409,9 +425,9 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   std::size_t visited = 0;
   checkTree(c, root, "", 0, visited, expandedNodeLimit(text));
   c.onlyKeys(root, "",
-             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera", "hand",
-              "trials_per_object", "pose_randomization", "counterbalance", "conditions", "objects",
-              "participants", "method"});
+             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera",
+              "hand", "trials_per_object", "pose_randomization", "counterbalance", "conditions",
+              "objects", "participants", "method", "operation"});
   StudyDefinition def;
   def.source_path = fs::absolute(path).lexically_normal().string();
   def.source_text = text;
@@ -441,6 +457,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
       c.fail(root["backend"], "backend", "'" + b + "' must be sim or real");
     }
   }
+  if (root["operation"]) def.operation = parseOperation(c, root["operation"]);
   if (root["backend_params"]) {
     if (!root["backend_params"].IsMap())
       c.fail(root["backend_params"], "backend_params", "expected a mapping");
@@ -654,8 +671,42 @@ Pose objectPose(const StudyDefinition& def, int object_index, int trial_index) {
   return pose;
 }
 
+std::string operationSettingProblem(const std::string& key, double value) {
+  if (key == "wait_s" && !(value >= 0 && value <= 86400)) {
+    return "must be a number of seconds in [0, 86400] (0 = do not wait)";
+  }
+  if (key == "poll_s" && !(value > 0 && value <= 60)) {
+    return "must be a number of seconds in (0, 60]";
+  }
+  return "";
+}
+
+std::string identityText(const std::string& text) {
+  std::string out;
+  bool in_block = false;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    const bool continues =
+        line.empty() || line[0] == ' ' || line[0] == '\t' || line[0] == '#' || line[0] == '\r';
+    const bool starts = line.rfind("operation", 0) == 0 &&
+                        line.find_first_not_of(" \t", 9) != std::string::npos &&
+                        line[line.find_first_not_of(" \t", 9)] == ':';
+    if (starts) {
+      in_block = true;
+    } else if (!(in_block && continues)) {
+      in_block = false;
+      out += text.substr(at, std::min(end + 1, text.size()) - at);
+    }
+    at = end + 1;
+  }
+  return out;
+}
+
 std::string definitionHash(const std::string& text) {
-  return detail::hex64(detail::fnv1a64(text.data(), text.size()));
+  const std::string identity = identityText(text);
+  return detail::hex64(detail::fnv1a64(identity.data(), identity.size()));
 }
 
 }  // namespace palpate::study

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 
@@ -232,7 +233,9 @@ TEST(ExchangeFiles, TheDocsExamplesHaveTheWritersFields) {
   fault.observation.fault = "arm: ACTION_ABORT";
   fault.frames = {};
   writeProbeFile(dir / "fault.json", fault);
-  expectSameFields(find(kProbeFormat, true), readJson(dir / "fault.json"), "fault probe");
+  json doc_fault = find(kProbeFormat, true);
+  doc_fault.erase("device");
+  expectSameFields(doc_fault, readJson(dir / "fault.json"), "fault probe");
   // The doc's examples are read by the readers as they are (the probes against the plan).
   std::ofstream(dir / "doc_plan.json") << find(kPlanFormat, false).dump();
   const ExecutionPlan doc_plan = readExecutionPlan(dir / "doc_plan.json");

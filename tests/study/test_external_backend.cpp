@@ -30,6 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::TempDir;
 
 // Two objects x one trial, one participant; `external` is the backend_params.external block.
@@ -66,6 +67,7 @@ void runPlan(const std::string& plan_path, SimTrialBackend& sim) {
     grasp.width = g.width_m;
     const ProbeResult r = sim.probe(capture, grasp, g.seed);
     ProbeFile f;
+    f.study_id = plan.study_id;
     f.trial_id = plan.trial_key;
     f.observation = r;
     f.observation.grasp_id = g.grasp_id;
@@ -440,6 +442,85 @@ TEST_F(ExternalBackend, PlanHasPosesWidthsAndOrder) {
   }
   EXPECT_EQ(conditions, (std::set<std::string>{"human", "algorithm", "random", "top_ranked"}));
   EXPECT_EQ(w.plan.trial_key, "T" + std::to_string(w.trial));
+}
+
+// A run that stops to wait for its runner exits 75 (EX_TEMPFAIL), records no fault, and `study
+// status` names the trial and its plan; the plan's probes_dir is absolute although palpate was
+// started with relative paths, so a runner started in any folder writes where palpate looks.
+TEST_F(ExternalBackend, AWaitingRunExitsSeventyFiveAndItsPlanWorksFromAnyFolder) {
+  TempDir dir;
+  testing::writeFile(dir / "study.yaml", studyYaml());
+  const std::string in_dir = "cd " + dir.path() + " && ";
+  const std::string args = " --store rel --backend external --participant scripted:policy";
+  const auto run = palpate::testing::runCli("study run study.yaml" + args + " --wait-s 0", in_dir);
+  ASSERT_EQ(run.code, kExitTryAgainLater) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("waits for the external runner (no error: exit code 75)"));
+  const std::string plan_path = dir / "rel/execution/trial_1/plan.json";
+  EXPECT_THAT(run.output, HasSubstr(plan_path));
+  const ExecutionPlan plan = readExecutionPlan(plan_path);
+  EXPECT_EQ(plan.probes_dir, dir / "rel/execution/trial_1/probes");
+  {
+    SessionStore store(dir / "rel");
+    EXPECT_EQ(plan.study_id, store.studyId());
+    EXPECT_TRUE(
+        testing::sql(store, "SELECT id FROM events WHERE kind = 'device_fault'").rows.empty());
+  }
+  const auto status = palpate::testing::runCli("study status study.yaml --store rel", in_dir);
+  EXPECT_EQ(status.code, 0) << status.output;
+  EXPECT_THAT(status.output,
+              HasSubstr("trial 1 waits for the external runner, plan '" + plan_path + "'"));
+  // The runner reads the plan in another folder and writes where it says; the resume goes on.
+  const fs::path here = fs::current_path();
+  fs::current_path("/");
+  const StudyDefinition def = loadStudyDefinition(dir / "study.yaml");
+  SimTrialBackend sim(def, simBackendParams(def));
+  runPlan(plan_path, sim);
+  fs::current_path(here);
+  const auto resumed =
+      palpate::testing::runCli("study resume study.yaml" + args + " --wait-s 0", in_dir);
+  EXPECT_EQ(resumed.code, kExitTryAgainLater) << resumed.output;  // the second trial waits
+  EXPECT_THAT(resumed.output, HasSubstr("[1/2] P01"));
+  EXPECT_THAT(resumed.output, Not(HasSubstr("\r")));  // progress on a pipe: whole lines
+  {
+    SessionStore store(dir / "rel");
+    EXPECT_EQ(store.trial(1).status, TrialStatus::kDone);
+    EXPECT_EQ(store.trial(2).step, TrialStep::kExecute);
+  }
+  // The report's n_a table lists the finished trial only.
+  const auto report = palpate::testing::runCli(
+      "study report study.yaml --store rel --out rep --include-scripted --include-pilot", in_dir);
+  ASSERT_EQ(report.code, 0) << report.output;
+  const std::string md = readText(dir / "rep/report.md");
+  const std::string table = md.substr(md.find("## n_a per trial"));
+  EXPECT_THAT(table, HasSubstr("| P01 |"));
+  EXPECT_EQ(table.find("| P01 |"), table.rfind("| P01 |")) << table;
+}
+
+// Operational settings are not the study's identity: the `operation:` section may be added or
+// changed after the store exists (and --wait-s given), any other change is refused.
+TEST_F(ExternalBackend, TheOperationSectionMayChangeWithoutInvalidatingTheStore) {
+  TempDir dir;
+  const std::string yaml = testing::writeFile(dir / "study.yaml", studyYaml());
+  const std::string args =
+      " --store " + (dir / "s") + " --backend external --participant scripted:policy --wait-s 0";
+  ASSERT_EQ(palpate::testing::runCli("study run " + yaml + args).code, kExitTryAgainLater);
+  std::ofstream(yaml, std::ios::app) << "operation:   # how a run waits\n  wait_s: 0.2\n"
+                                        "  poll_s: 0.05\n";
+  EXPECT_EQ(loadStudyDefinition(yaml).operation.wait_s, 0.2);
+  EXPECT_EQ(externalBackendParams(loadStudyDefinition(yaml)).poll_s, 0.05);
+  const auto resumed = palpate::testing::runCli("study resume " + yaml + args);
+  EXPECT_EQ(resumed.code, kExitTryAgainLater) << resumed.output;
+  EXPECT_THAT(resumed.output, Not(HasSubstr("has changed")));
+  std::string text = readText(yaml);  // the study itself: refused
+  text.replace(text.find("round trip"), 10, "round trips");
+  std::ofstream(yaml, std::ios::trunc) << text;
+  const auto changed = palpate::testing::runCli("study resume " + yaml + args);
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_THAT(changed.output, HasSubstr("has changed since the study store"));
+  // A bad operational value is refused with its line.
+  std::ofstream(yaml, std::ios::trunc) << studyYaml() << "operation:\n  wait_s: -4\n";
+  EXPECT_THAT(testing::errorOf([&] { loadStudyDefinition(yaml); }),
+              HasSubstr("field 'operation.wait_s': must be a number of seconds in [0, 86400]"));
 }
 
 TEST_F(ExternalBackend, SettingsAreChecked) {

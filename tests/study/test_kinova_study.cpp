@@ -117,6 +117,7 @@ void runPlan(const std::string& plan_path, SimTrialBackend& sim) {
     grasp.width = g.width_m;
     const ProbeResult r = sim.probe(capture, grasp, g.seed);
     ProbeFile f;
+    f.study_id = plan.study_id;
     f.trial_id = plan.trial_key;
     f.observation = r;
     f.observation.grasp_id = g.grasp_id;

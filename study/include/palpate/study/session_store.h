@@ -153,6 +153,10 @@ class SessionStore {
   std::string definitionText() const;
   std::string definitionPath() const;
   std::string definitionHash() const;
+  // The store's own id, "S" and 16 hex digits: a hash of the stored definition's hash and the
+  // store's creation time (ms), so two stores of the same study file have different ids. The
+  // external runner's plan and probe files carry it (docs/external_runner.md).
+  std::string studyId() const;
   StudyDefinition definition() const;  // re-parsed (and re-validated) from the stored text
   std::string title() const;           // the study's title, as stored
   int trialsPerObject() const;

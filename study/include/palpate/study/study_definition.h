@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,18 @@ struct ParticipantSpec {
   std::vector<std::string> object_order;
 };
 
+// Operational settings: how a run behaves, not what the study is. The `operation:` section of
+// the study file is left out of the study's identity (definitionHash), so it may change after the
+// store exists, and `study run/resume --wait-s/--poll-s` override it. Unset = the backend's own
+// setting (backend_params.external) or default.
+struct OperationSettings {
+  std::optional<double> wait_s;  // external runner: how long a run waits for probe files (s)
+  std::optional<double> poll_s;  // how often it looks (s)
+};
+// The problem with an operational setting's value ("" when fine): wait_s in [0, 86400], poll_s
+// in (0, 60].
+std::string operationSettingProblem(const std::string& key, double value);
+
 struct StudyDefinition {
   std::string source_path;  // the YAML file, absolute
   std::string source_text;  // its bytes, stored in the session store for provenance
@@ -92,6 +105,7 @@ struct StudyDefinition {
   // The wrist camera a study captures from (camera_settings.h; docs/camera.md "In a study
   // file"), as written in the file (validated when loaded); {} when the study has none.
   nlohmann::json camera = nlohmann::json::object();
+  OperationSettings operation;  // the `operation:` section (not part of the identity)
 };
 
 // Loads and validates a study file. Paths inside it are relative to the file's folder. Throws
@@ -118,7 +132,10 @@ std::uint64_t deriveSeed(std::uint64_t seed, std::initializer_list<std::uint64_t
 Pose objectPose(const StudyDefinition& def, int object_index, int trial_index);
 
 // A hash of the definition text (FNV-1a 64, hex), to detect that a study file changed after
-// its store was created.
+// its store was created. The top-level `operation:` block (its line, the indented, blank and
+// comment lines after it) is left out: operational settings do not change the study.
 std::string definitionHash(const std::string& text);
+// The text definitionHash hashes: `text` without its top-level `operation:` block.
+std::string identityText(const std::string& text);
 
 }  // namespace palpate::study

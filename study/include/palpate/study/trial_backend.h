@@ -74,6 +74,7 @@ struct MatchMetrics {
 // One trial's execution step: the grasps still to probe, in order (the subject's picks first,
 // then each condition's; a grasp in several sets once), with what a runner needs to know.
 struct ExecutionRequest {
+  std::string study_id;  // the store's id (SessionStore::studyId)
   std::int64_t trial_id = 0;
   std::string participant, object;
   int trial_index = 0;                     // 0-based
