@@ -72,6 +72,9 @@ int runCommandLine(int argc, char** argv,
     return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     return badCommandLine(app, e);
+  } catch (const TryAgainLater& e) {  // waiting for an input, e.g. a runner's probes
+    std::cerr << "palpate: " << e.what() << "\n";
+    return kExitTryAgainLater;
   } catch (const Error& e) {
     std::cerr << "palpate: " << e.what() << "\n";
     return 2;
