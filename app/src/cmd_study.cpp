@@ -19,6 +19,7 @@
 #include "palpate/study/scripted_participant.h"
 #include "palpate/study/session_store.h"
 #include "palpate/study/study_definition.h"
+#include "study_annotation.h"
 #ifdef PALPATE_WITH_GUI
 #include "palpate/widgets/study_results.h"
 #endif
@@ -130,6 +131,12 @@ void runOrResume(const StudyOptions& o, bool resume) {
               << (t.n_a ? " (n_a = " + std::to_string(t.n_a) + ")" : std::string()) << "   "
               << std::flush;
   };
+  // The tasks in the study's order (study_definition.h `tasks`), each for every participant.
+  const bool annotation_first = def.tasks.front() == Task::kAnnotation;
+  if (annotation_first && !runAnnotationTrials(store, *backend, o.participant, o.only, &g_stop)) {
+    return;
+  }
+  if (!def.hasTask(Task::kGrasps)) return;
   const RunSummary s = runStudy(engine, subjectFor, ro);
   std::cerr << "\n";
   std::cout << (s.stopped ? "paused" : "ran") << " " << s.trials_done << " trial(s); "
@@ -139,6 +146,9 @@ void runOrResume(const StudyOptions& o, bool resume) {
   if (s.recaptures || s.trials_skipped) {
     std::cout << "unattended: " << s.recaptures << " capture(s) redone, " << s.trials_skipped
               << " trial(s) skipped (reasons in 'palpate study status' and the export)\n";
+  }
+  if (!annotation_first && def.hasTask(Task::kAnnotation) && !s.stopped) {
+    runAnnotationTrials(store, *backend, o.participant, o.only, &g_stop);
   }
 }
 

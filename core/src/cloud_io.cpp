@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -44,6 +45,58 @@ class QuietPcl {
 bool blobHasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   return std::any_of(blob.fields.begin(), blob.fields.end(),
                      [&](const pcl::PCLPointField& f) { return f.name == name; });
+}
+
+// One numeric field of every point as double (field count 1; the first element otherwise).
+std::vector<double> readScalarField(const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& f) {
+  const std::size_t points = static_cast<std::size_t>(blob.width) * blob.height;
+  std::vector<double> out(points);
+  for (std::size_t i = 0; i < points; ++i) {
+    const std::uint8_t* at = blob.data.data() + i * blob.point_step + f.offset;
+    auto read = [at](auto v) {
+      std::memcpy(&v, at, sizeof(v));
+      return static_cast<double>(v);
+    };
+    switch (f.datatype) {
+      case pcl::PCLPointField::INT8:
+        out[i] = read(std::int8_t{});
+        break;
+      case pcl::PCLPointField::UINT8:
+        out[i] = read(std::uint8_t{});
+        break;
+      case pcl::PCLPointField::INT16:
+        out[i] = read(std::int16_t{});
+        break;
+      case pcl::PCLPointField::UINT16:
+        out[i] = read(std::uint16_t{});
+        break;
+      case pcl::PCLPointField::INT32:
+        out[i] = read(std::int32_t{});
+        break;
+      case pcl::PCLPointField::UINT32:
+        out[i] = read(std::uint32_t{});
+        break;
+      case pcl::PCLPointField::FLOAT32:
+        out[i] = read(float{});
+        break;
+      case pcl::PCLPointField::FLOAT64:
+        out[i] = read(double{});
+        break;
+      default:
+        out[i] = std::numeric_limits<double>::quiet_NaN();
+        break;
+    }
+  }
+  return out;
+}
+
+void readScalarFields(const pcl::PCLPointCloud2& blob, const std::vector<std::string>& names,
+                      std::map<std::string, std::vector<double>>& out) {
+  for (const std::string& name : names) {
+    for (const pcl::PCLPointField& f : blob.fields) {
+      if (f.name == name) out[name] = readScalarField(blob, f);
+    }
+  }
 }
 
 void markMissingNormals(Cloud& cloud) {
@@ -330,6 +383,7 @@ LoadedCloud loadCloud(const std::string& path, const LoadOptions& options) {
       out.labels.reserve(labels.size());
       for (const auto& l : labels.points) out.labels.push_back(l.label);
     }
+    readScalarFields(blob, options.scalar_fields, out.scalars);
   }
   if (factor != 1.0f) scale(*out.cloud, factor);
   out.finite_points = countFinite(*out.cloud);

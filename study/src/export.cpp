@@ -17,6 +17,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/core/version.h"
+#include "palpate/study/annotation_task.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -375,6 +376,8 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
       {"metrics", metrics_json}};
   writeText(path("study.json"), study.dump(1) + "\n");
   writeText(path("README.md"), kReadme);
+  const AnnotationExportSummary annotations = exportAnnotations(store, out_dir);  // if any
+  summary.files.insert(summary.files.end(), annotations.files.begin(), annotations.files.end());
   return summary;
 }
 

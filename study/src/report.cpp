@@ -12,6 +12,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/core/version.h"
+#include "palpate/study/annotation_task.h"
 #include "palpate/study/export.h"
 #include "palpate/study/informativeness.h"
 #include "store_internal.h"
@@ -258,6 +259,7 @@ ReportSummary writeReport(const SessionStore& store, const std::string& out_dir,
          << " | " << cap << " |\n";
     }
   }
+  md << annotationReportSection(store, options);  // "" for a study without annotation trials
   md << "\nFiles: table1.csv, fig7.csv, agreement.csv"
      << (info.empty() ? "" : ", informativeness.csv") << " (tidy; columns in their headers).\n";
   writeFile(path("report.md"), md.str());

@@ -176,6 +176,11 @@ std::unique_ptr<Subject> makeScriptedSubject(const std::string& spec,
                 "': use scripted:policy, scripted:oracle or scripted:PICK_FILE");
   }
   const std::string what = spec.substr(prefix.size());
+  if (what.rfind("annotate:", 0) == 0) {
+    throw Error("participant '" + spec +
+                "' paints annotation trials; grasp trials take scripted:policy, scripted:oracle "
+                "or scripted:PICK_FILE");
+  }
   if (what == "policy") return std::make_unique<PolicyParticipant>();
   if (what == "oracle") {
     if (!context.store || !context.backend) {

@@ -18,6 +18,7 @@
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <sqlite3.h>
 
+#include "annotation_store_internal.h"
 #include "build_info.h"
 #include "palpate/core/error.h"
 #include "palpate/core/version.h"
@@ -244,7 +245,7 @@ void insertStudy(SQLite::Database& db, const StudyDefinition& def) {
     q.exec();
     // Presentation: every object once (in the participant's order), then again for trial 2...
     int sequence = 0;
-    for (int t = 0; t < def.trials_per_object; ++t) {
+    for (int t = 0; def.hasTask(Task::kGrasps) && t < def.trials_per_object; ++t) {
       for (int o : order) {
         SQLite::Statement tq(db,
                              "INSERT INTO trials(id, participant_id, object_id, trial_index, "
@@ -264,6 +265,7 @@ void insertStudy(SQLite::Database& db, const StudyDefinition& def) {
       }
     }
   }
+  if (def.hasTask(Task::kAnnotation)) detail::createAnnotationTrials(db, def);
 }
 
 // The study's write lock (STORE/study.lock, flock), holding the owner's pid for the message.

@@ -14,6 +14,7 @@
 
 #include "palpate/core/error.h"
 #include "palpate/core/method_params.h"
+#include "palpate/core/saliency_scores.h"
 #include "palpate/study/camera_settings.h"
 #include "study_util.h"
 
@@ -48,6 +49,18 @@ const char* toString(Backend backend) { return backend == Backend::kSim ? "sim" 
 
 const char* toString(Counterbalance c) {
   return c == Counterbalance::kNone ? "none" : "balanced_latin_square";
+}
+
+const char* toString(Task task) { return task == Task::kGrasps ? "grasps" : "annotation"; }
+
+Task taskFromString(const std::string& s) {
+  if (s == "grasps") return Task::kGrasps;
+  if (s == "annotation") return Task::kAnnotation;
+  throw Error("unknown task '" + s + "': use grasps or annotation");
+}
+
+bool StudyDefinition::hasTask(Task task) const {
+  return std::find(tasks.begin(), tasks.end(), task) != tasks.end();
 }
 
 namespace {
@@ -304,6 +317,28 @@ ObjectSpec parseObject(const Checker& c, const YAML::Node& node, std::size_t i) 
   return o;
 }
 
+// `tasks: [grasps, annotation]`: a non-empty list of distinct tasks.
+std::vector<Task> parseTasks(const Checker& c, const YAML::Node& n) {
+  if (!n.IsSequence() || n.size() == 0) {
+    c.fail(n, "tasks", "expected a non-empty list such as [grasps, annotation]");
+  }
+  std::vector<Task> tasks;
+  for (const auto& item : n) {
+    const std::string name = c.text(item, "tasks");
+    Task task = Task::kGrasps;
+    try {
+      task = taskFromString(name);
+    } catch (const Error& e) {
+      c.fail(item, "tasks", e.what());
+    }
+    if (std::find(tasks.begin(), tasks.end(), task) != tasks.end()) {
+      c.fail(item, "tasks", std::string("'") + toString(task) + "' is listed twice");
+    }
+    tasks.push_back(task);
+  }
+  return tasks;
+}
+
 ParticipantSpec parseParticipant(const Checker& c, const YAML::Node& node, std::size_t i) {
   const std::string where = "participants[" + std::to_string(i) + "]";
   ParticipantSpec p;
@@ -323,7 +358,17 @@ ParticipantSpec parseParticipant(const Checker& c, const YAML::Node& node, std::
     }
     if (node["script"]) {
       const std::string s = c.text(node["script"], where + ".script");
-      p.script = s == "policy" ? s : c.existingFile(node["script"], where + ".script", "pick file");
+      if (s.rfind("annotate:", 0) == 0) {
+        try {
+          annotationRuleFromString(s.substr(9));
+        } catch (const Error& e) {
+          c.fail(node["script"], where + ".script", e.what());
+        }
+        p.script = s;
+      } else {
+        p.script =
+            s == "policy" ? s : c.existingFile(node["script"], where + ".script", "pick file");
+      }
     }
     if (p.kind == "scripted" && p.script.empty()) {
       c.fail(node, where + ".script", "missing; a scripted participant needs 'policy' or a file");
@@ -409,9 +454,9 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   std::size_t visited = 0;
   checkTree(c, root, "", 0, visited, expandedNodeLimit(text));
   c.onlyKeys(root, "",
-             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera", "hand",
-              "trials_per_object", "pose_randomization", "counterbalance", "conditions", "objects",
-              "participants", "method"});
+             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera",
+              "hand", "trials_per_object", "pose_randomization", "counterbalance", "conditions",
+              "objects", "participants", "method", "tasks"});
   StudyDefinition def;
   def.source_path = fs::absolute(path).lexically_normal().string();
   def.source_text = text;
@@ -516,6 +561,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
       c.fail(n, "conditions", "must include algorithm: it fixes n_a for the other conditions");
     }
   }
+  if (root["tasks"]) def.tasks = parseTasks(c, root["tasks"]);
   if (root["method"]) {
     if (!root["method"].IsMap()) c.fail(root["method"], "method", "expected a mapping");
     def.method = yamlToJson(c, root["method"], "method");

@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(NOT PALPATE_BUILD_GUI)
-  list(FILTER _benches EXCLUDE REGEX "/bench_picking\\.cpp$")  # needs palpate_widgets
+  list(FILTER _benches EXCLUDE REGEX "/bench_(picking|annotation_brush)\\.cpp$")  # widgets
 endif()
 foreach(_src ${_benches})
   get_filename_component(_name ${_src} NAME_WE)
@@ -12,7 +12,7 @@ foreach(_src ${_benches})
   target_compile_definitions(${_name} PRIVATE
     PALPATE_TEST_DATA="${PALPATE_TEST_DATA}" PALPATE_SAMPLES="${PALPATE_SAMPLES}")
   palpate_target_defaults(${_name})
-  if(_name STREQUAL "bench_picking")
+  if(_name MATCHES "^bench_(picking|annotation_brush)$")
     target_link_libraries(${_name} PRIVATE palpate::widgets Qt5::Test)
   endif()
 endforeach()

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct LoadOptions {
   // Memory the load may take (bytes); 0 = half of what the machine has available now. A file that
   // declares more points than fit is refused before it is read.
   std::uint64_t memory_budget_bytes = 0;
+  // Per-point numeric fields to read besides the point (e.g. "saliency", "label" of an
+  // annotation PLY): into LoadedCloud::scalars, as double, whatever their stored type; a field the
+  // file lacks is left out of the map (point clouds only, not meshes).
+  std::vector<std::string> scalar_fields;
 };
 
 struct LoadedCloud {
@@ -31,6 +36,7 @@ struct LoadedCloud {
   bool from_mesh = false;              // sampled from a mesh
   std::size_t finite_points = 0;
   std::string format;                  // "pcd ascii", "pcd binary", "ply", "obj mesh", ...
+  std::map<std::string, std::vector<double>> scalars;  // LoadOptions::scalar_fields found
 };
 
 // Loads a PCD (ascii, binary, binary_compressed; organized or not), a PLY cloud, or a PLY/OBJ mesh

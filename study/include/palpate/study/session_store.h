@@ -34,6 +34,7 @@ namespace palpate::study {
 
 namespace detail {
 struct StoreSql;
+struct AnnotationSql;
 }
 
 // 2: probes.checksum_fnv1a64; 3: pool_grasps.pad_coverage and oracle_probes (with checksums).
@@ -243,6 +244,7 @@ class SessionStore {
   // above. Throws palpate::Error on a bad query.
   SqlTable query(const std::string& sql) const;
   friend struct detail::StoreSql;
+  friend struct detail::AnnotationSql;  // the annotation task's tables (annotation_task.h)
 
   void checkWritable() const;
   void checkpoint();  // copies the WAL into study.sqlite (after a trial completes)

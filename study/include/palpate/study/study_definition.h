@@ -27,6 +27,12 @@ const char* toString(Condition condition);            // "algorithm" | "random" 
 Condition conditionFromString(const std::string& s);  // throws palpate::Error
 const std::vector<Condition>& allConditions();
 
+// What a study's subjects do (docs/method.md "Annotation task"): pick grasps (the paper's
+// protocol) and/or paint where touching would tell them the most (annotation_task.h).
+enum class Task { kGrasps, kAnnotation };
+const char* toString(Task task);            // "grasps" | "annotation"
+Task taskFromString(const std::string& s);  // throws palpate::Error
+
 enum class Backend { kSim, kReal };
 const char* toString(Backend backend);  // "sim" | "real"
 
@@ -63,7 +69,9 @@ struct ParticipantSpec {
   // "human" (picks in the GUI) or "scripted" (headless). A scripted participant is always
   // recorded as such, whatever runs it.
   std::string kind = "human";
-  std::string script;  // scripted only: "policy" or an absolute path to a pick file
+  // scripted only: "policy", "annotate:RULE" (annotation trials, saliency_scores.h's rules) or an
+  // absolute path to a pick file
+  std::string script;
   // Explicit object order (names); empty = from the counterbalancing scheme.
   std::vector<std::string> object_order;
 };
@@ -84,6 +92,9 @@ struct StudyDefinition {
                                     Condition::kTopRanked};
   std::vector<ObjectSpec> objects;
   std::vector<ParticipantSpec> participants;
+  // `tasks:`, in the order each participant does them; [grasps] when the file has no such key.
+  std::vector<Task> tasks{Task::kGrasps};
+  bool hasTask(Task task) const;
   // The method's parameters (saliency, poses, pool, selection), opaque here: passed to the backend
   // and stored verbatim for provenance. YAML mapping converted to JSON.
   nlohmann::json method = nlohmann::json::object();

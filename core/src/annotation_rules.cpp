@@ -1,0 +1,88 @@
+// The scripted annotators' rules (saliency_scores.h; docs/method.md "Scripted annotators").
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "palpate/core/error.h"
+#include "palpate/core/saliency_scores.h"
+
+namespace palpate {
+namespace {
+
+PointLabels curvatureDecile(const Normals& normals) {
+  std::vector<double> curvature(normals.curvature.size(), std::numeric_limits<double>::quiet_NaN());
+  std::size_t with = 0;
+  for (std::size_t i = 0; i < curvature.size(); ++i) {
+    if (!std::isfinite(normals.curvature[i])) continue;
+    curvature[i] = normals.curvature[i];
+    ++with;
+  }
+  const std::size_t count = std::max<std::size_t>(1, (with + 9) / 10);
+  return topPoints(curvature, count);
+}
+
+PointLabels normalEdges(const Cloud& cloud, const Normals& normals,
+                        const AnnotationRuleParams& params) {
+  const NeighbourTable table = nearestNeighbours(cloud, params.k + 1);
+  const float cos_limit = static_cast<float>(std::cos(params.angle_deg * M_PI / 180.0));
+  PointLabels out(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& n = normals.normal[i];
+    if (!n.allFinite()) continue;
+    const int* row = table.row(i);
+    for (int j = 0; j < table.k; ++j) {
+      const int other = row[j];
+      if (other < 0 || static_cast<std::size_t>(other) == i) continue;
+      const Eigen::Vector3f& m = normals.normal[static_cast<std::size_t>(other)];
+      if (m.allFinite() && n.dot(m) < cos_limit) {
+        out[i] = 1;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* toString(AnnotationRule rule) {
+  switch (rule) {
+    case AnnotationRule::kCurvatureDecile:
+      return "curvature_decile";
+    case AnnotationRule::kNormalEdges:
+      return "normal_edges";
+  }
+  return "?";
+}
+
+const std::vector<AnnotationRule>& allAnnotationRules() {
+  static const std::vector<AnnotationRule> rules{AnnotationRule::kCurvatureDecile,
+                                                 AnnotationRule::kNormalEdges};
+  return rules;
+}
+
+AnnotationRule annotationRuleFromString(const std::string& text) {
+  std::string names;
+  for (AnnotationRule r : allAnnotationRules()) {
+    if (text == toString(r)) return r;
+    names += std::string(names.empty() ? "" : ", ") + toString(r);
+  }
+  throw Error("unknown annotation rule '" + text + "'; use one of " + names);
+}
+
+PointLabels scriptedAnnotation(const Cloud& cloud, AnnotationRule rule,
+                               const AnnotationRuleParams& params) {
+  if (params.k < 1 || params.k > 50) {
+    throw Error("annotation rule: k = " + std::to_string(params.k) + " is outside [1, 50]");
+  }
+  if (!(params.angle_deg > 0.0 && params.angle_deg < 180.0)) {
+    throw Error("annotation rule: angle_deg = " + std::to_string(params.angle_deg) +
+                " is outside (0, 180)");
+  }
+  const Normals normals = computeNormals(cloud, params.normals);
+  if (rule == AnnotationRule::kCurvatureDecile) return curvatureDecile(normals);
+  return normalEdges(cloud, normals, params);
+}
+
+}  // namespace palpate
