@@ -1,4 +1,4 @@
-// The scripted annotators' rules (saliency_scores.h; docs/method.md "Scripted annotators").
+// The scripted annotators' rules (saliency_scores.h; docs/method.md "Annotation task").
 
 #include <algorithm>
 #include <cmath>
@@ -80,9 +80,16 @@ PointLabels scriptedAnnotation(const Cloud& cloud, AnnotationRule rule,
     throw Error("annotation rule: angle_deg = " + std::to_string(params.angle_deg) +
                 " is outside (0, 180)");
   }
-  const Normals normals = computeNormals(cloud, params.normals);
-  if (rule == AnnotationRule::kCurvatureDecile) return curvatureDecile(normals);
-  return normalEdges(cloud, normals, params);
+  if (params.edge_normal_k < 3 || params.edge_normal_k > 50) {
+    throw Error("annotation rule: edge_normal_k = " + std::to_string(params.edge_normal_k) +
+                " is outside [3, 50]");
+  }
+  if (rule == AnnotationRule::kCurvatureDecile) {
+    return curvatureDecile(computeNormals(cloud, params.normals));
+  }
+  NormalParams edge_normals = params.normals;
+  edge_normals.k = params.edge_normal_k;
+  return normalEdges(cloud, computeNormals(cloud, edge_normals), params);
 }
 
 }  // namespace palpate

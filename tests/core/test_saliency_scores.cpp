@@ -214,15 +214,25 @@ TEST(SaliencyScores, ScriptedRulesAreDeterministicAndGeometric) {
   const Cloud box = shapeBox(size, 0.002);
   const PointLabels edges = scriptedAnnotation(box, AnnotationRule::kNormalEdges);
   EXPECT_EQ(edges, scriptedAnnotation(box, AnnotationRule::kNormalEdges));
-  std::size_t painted = 0;
+  std::size_t painted = 0, near_edges = 0;
   for (std::size_t i = 0; i < box.size(); ++i) {
     const double d = distanceToBoxEdge(box[i].getVector3fMap().cast<double>(), size);
     if (edges[i]) ++painted;
-    // The k = 50 normals blend within about 8 mm of an edge, the 8 neighbours compared lie
-    // within 3 mm: nothing farther than 15 mm from an edge can be painted.
-    if (d > 0.015) EXPECT_EQ(edges[i], 0) << "point " << i << " at " << d << " m from an edge";
+    // The k = 10 normals blend within about 4 mm of an edge and the 30 neighbours compared lie
+    // within about 6 mm: nothing farther than 10 mm from an edge can be painted.
+    near_edges += d < 0.004 ? 1 : 0;
+    if (d > 0.010) {
+      EXPECT_EQ(edges[i], 0) << "point " << i << " at " << d << " m from an edge";
+    }
   }
-  EXPECT_GT(painted, 0u);
+  // The band along the edges: at least every point within 4 mm of one.
+  EXPECT_GE(painted, near_edges) << near_edges << " points within 4 mm of an edge";
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    const double d = distanceToBoxEdge(box[i].getVector3fMap().cast<double>(), size);
+    if (d < 0.004) {
+      EXPECT_EQ(edges[i], 1) << "point " << i << " at " << d << " m from an edge";
+    }
+  }
 
   const PointLabels decile = scriptedAnnotation(box, AnnotationRule::kCurvatureDecile);
   std::size_t count = 0;

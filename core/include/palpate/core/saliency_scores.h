@@ -114,19 +114,22 @@ struct ScoreSummary {
 std::vector<ScoreSummary> summarizeScores(const std::vector<ScoreRow>& rows, std::uint64_t seed,
                                           const BootstrapParams& bootstrap = {});
 
-// The scripted annotators' rules (docs/method.md "Scripted annotators"), deterministic:
-//   curvature_decile: the 10% of points of highest surface variation (at least one point; ties by
-//     lower index);
+// The scripted annotators' rules (docs/method.md "Annotation task"), deterministic:
+//   curvature_decile: the 10% of points of highest surface variation (normals of the saliency
+//     stage, k = 50; at least one point; ties by lower index);
 //   normal_edges: points with one of their `k` nearest neighbours whose normal is more than
-//     `angle_deg` away from theirs.
+//     `angle_deg` away from theirs, the normals from `edge_normal_k` neighbours (fewer than the
+//     saliency stage's 50, which blend a box's 90-degree edge over about 15 mm so that neighbours
+//     never differ by 30 degrees).
 enum class AnnotationRule { kCurvatureDecile, kNormalEdges };
 const char* toString(AnnotationRule rule);  // "curvature_decile" | "normal_edges"
 AnnotationRule annotationRuleFromString(const std::string& text);  // throws palpate::Error
 const std::vector<AnnotationRule>& allAnnotationRules();
 
 struct AnnotationRuleParams {
-  NormalParams normals;     // the saliency stage's defaults (k = 50)
-  int k = 8;                // normal_edges: neighbours compared, [1, 50]
+  NormalParams normals;     // curvature_decile: the saliency stage's defaults (k = 50)
+  int edge_normal_k = 10;   // normal_edges: neighbours of each normal, [3, 50]
+  int k = 30;               // normal_edges: neighbours compared, [1, 50]
   double angle_deg = 30.0;  // normal_edges: (0, 180)
 };
 PointLabels scriptedAnnotation(const Cloud& cloud, AnnotationRule rule,
