@@ -54,14 +54,17 @@ TEST(AnnotationBrush, PaintingTheFrontOfASpherePaintsNoPointOfItsBack) {
           << "point " << i << (normals ? " (normals)" : " (no normals)");
     }
     for (std::size_t i = 0; i < sphere.size(); ++i) {
-      // The front cap that faces the camera squarely (|z| > 0.6 r): all of it paints.
-      if (sphere[i].z < -0.03f) {
+      // The front cap that faces the camera squarely (|z| > 0.8 r): all of it paints. (Nearer
+      // the rim the surface's slope exceeds 0.75, and a 4 px splat of constant depth, 2 mm wide,
+      // can stand more than the 3 mm tolerance in front of its neighbour: the occluder's own
+      // approximation, docs/subject_view.md.)
+      if (sphere[i].z < -0.04f) {
         ++front;
         front_painted += std::binary_search(painted.begin(), painted.end(), static_cast<int>(i));
       }
     }
     EXPECT_EQ(front_painted, front) << (normals ? "normals" : "no normals");
-    EXPECT_GT(front, 500u);
+    EXPECT_GT(front, 300u);
   }
 }
 
