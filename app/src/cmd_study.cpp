@@ -21,6 +21,7 @@
 #include "palpate/study/scripted_participant.h"
 #include "palpate/study/session_store.h"
 #include "palpate/study/study_definition.h"
+#include "study_annotation.h"
 #ifdef PALPATE_WITH_GUI
 #include "gui_commands.h"
 #include "launch_gui.h"
@@ -162,6 +163,12 @@ void runOrResume(const StudyOptions& o, bool resume) {
       g_progress_line_open = false;
     }
   };
+  // The tasks in the study's order (study_definition.h `tasks`), each for every participant.
+  const bool annotation_first = def.tasks.front() == Task::kAnnotation;
+  if (annotation_first && !runAnnotationTrials(store, *backend, o.participant, o.only, &g_stop)) {
+    return;
+  }
+  if (!def.hasTask(Task::kGrasps)) return;
   RunSummary s;
   {
     EndProgressLine end_line;
@@ -174,6 +181,9 @@ void runOrResume(const StudyOptions& o, bool resume) {
   if (s.recaptures || s.trials_skipped) {
     std::cout << "unattended: " << s.recaptures << " capture(s) redone, " << s.trials_skipped
               << " trial(s) skipped (reasons in 'palpate study status' and the export)\n";
+  }
+  if (!annotation_first && def.hasTask(Task::kAnnotation) && !s.stopped) {
+    runAnnotationTrials(store, *backend, o.participant, o.only, &g_stop);
   }
 }
 

@@ -17,6 +17,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/core/version.h"
+#include "palpate/study/annotation_task.h"
 #include "palpate/study/subject_record.h"
 #include "store_internal.h"
 
@@ -396,6 +397,8 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
       {"metrics", metrics_json}};
   writeText(path("study.json"), study.dump(1) + "\n");
   writeText(path("README.md"), kReadme);
+  const AnnotationExportSummary annotations = exportAnnotations(store, out_dir);  // if any
+  summary.files.insert(summary.files.end(), annotations.files.begin(), annotations.files.end());
   return summary;
 }
 
