@@ -115,7 +115,8 @@ AlgorithmSelection methodSelection(const CaptureResult& capture, const GraspPool
 std::vector<MatchMetrics> methodCompare(const std::vector<Grasp>& reference,
                                         const std::vector<ProbeResult>& reference_probes,
                                         const std::vector<Grasp>& compared,
-                                        const std::vector<ProbeResult>& compared_probes) {
+                                        const std::vector<ProbeResult>& compared_probes,
+                                        const AnalysisSettings& analysis) {
   if (reference.empty()) throw Error("compare: the reference (human) set is empty");
   std::vector<MatchMetrics> out;
   if (compared.empty()) return out;
@@ -140,6 +141,8 @@ std::vector<MatchMetrics> methodCompare(const std::vector<Grasp>& reference,
   TactileComparison tc;
   if (!reference_obs.empty() && !compared_obs.empty()) {
     TactileComparisonParams tp;  // the protocol names the condition and the participant
+    tp.glcm = analysis.glcm;
+    tp.descriptor = analysis.descriptor;
     tp.algorithm_label = "compared";
     tp.human_label = "reference";
     tc = compareTactile(tm, reference, compared, reference_obs, compared_obs, tp);

@@ -10,10 +10,11 @@
 #include "palpate/core/error.h"
 #include "palpate/core/glcm.h"
 #include "palpate/core/tactile_data.h"
+#include "palpate/study/analysis_settings.h"
 
 namespace palpate::study {
 
-OracleProbe oracleFigures(const ProbeResult& probe, double taxel_area_m2) {
+OracleProbe oracleFigures(const ProbeResult& probe, double taxel_area_m2, const GlcmParams& glcm) {
   PALPATE_CHECK(taxel_area_m2 > 0, "oracle figures: the taxel area must be > 0");
   OracleProbe o;
   o.grasp_id = probe.grasp_id;
@@ -29,7 +30,7 @@ OracleProbe oracleFigures(const ProbeResult& probe, double taxel_area_m2) {
   double sum = 0;
   int finite = 0;
   for (int k = 0; k < 2; ++k) {
-    o.pad_entropy_bits[k] = tactileImageEntropy(probe.pads[k].pressure_kpa, GlcmParams{});
+    o.pad_entropy_bits[k] = tactileImageEntropy(probe.pads[k].pressure_kpa, glcm);
     if (std::isfinite(o.pad_entropy_bits[k])) {
       sum += o.pad_entropy_bits[k];
       ++finite;
@@ -53,8 +54,24 @@ std::vector<int> rankByInformativeness(const std::vector<OracleProbe>& probes) {
   return ids;
 }
 
+std::vector<int> oraclePicks(const std::vector<OracleProbe>& probes, const GraspPool& pool,
+                             int n_a) {
+  std::set<int> reachable;
+  for (const Grasp& g : pool.grasps) {
+    if (g.reachable) reachable.insert(g.id);
+  }
+  std::vector<int> picks;
+  for (int id : rankByInformativeness(probes)) {
+    if (static_cast<int>(picks.size()) >= n_a) break;
+    if (reachable.count(id)) picks.push_back(id);
+  }
+  return picks;
+}
+
 OracleParticipant::OracleParticipant(SessionStore& store, TrialBackend& backend)
-    : store_(store), backend_(backend) {
+    : store_(store),
+      backend_(backend),
+      glcm_(analysisSettingsFromJson(store.definition().analysis).glcm) {
   if (backend_.name() != "sim") {
     throw Error(
         "participant 'scripted:oracle' probes the whole pool and needs the simulated "
@@ -76,14 +93,16 @@ std::vector<OracleProbe> OracleParticipant::probePool(const TrialRow& t, const G
   const PadGeometry pad;
   const double area = pad.pitchX() * pad.pitchY();
   std::vector<OracleProbe> out;
+  std::vector<ProbeResult> observations;  // kept with the figures: a sweep re-measures them
   for (const Grasp& g : pool.grasps) {
     // The execution step's seed for this grasp: the oracle's probe equals the executed one.
     ProbeResult r =
         backend_.probe(capture, g, deriveSeed(t.seed, {40, static_cast<std::uint64_t>(g.id)}));
     r.grasp_id = g.id;
-    out.push_back(oracleFigures(r, area));
+    out.push_back(oracleFigures(r, area, glcm_));
+    observations.push_back(std::move(r));
   }
-  store_.commitOracleProbes(t.id, out);
+  store_.commitOracleProbes(t.id, out, observations);
   return out;
 }
 
@@ -92,16 +111,7 @@ SubjectAction OracleParticipant::next(const SubjectView& view) {
   auto it = picks_.find(view.trial->id);
   if (it == picks_.end()) {
     const std::vector<OracleProbe> probes = probePool(*view.trial, *view.pool);
-    std::set<int> reachable;
-    for (const Grasp& g : view.pool->grasps) {
-      if (g.reachable) reachable.insert(g.id);
-    }
-    std::vector<int> picks;
-    for (int id : rankByInformativeness(probes)) {
-      if (static_cast<int>(picks.size()) >= view.n_a) break;
-      if (reachable.count(id)) picks.push_back(id);
-    }
-    it = picks_.emplace(view.trial->id, picks).first;
+    it = picks_.emplace(view.trial->id, oraclePicks(probes, *view.pool, view.n_a)).first;
   }
   // Replayed from the number of actions already committed (after a crash too). Fewer usable
   // grasps than n_a: the confirmation fails with the engine's own clear error.

@@ -2,7 +2,8 @@
 
 // The session store's schema and its migrations (private to palpate_study).
 //
-// Schema 1 and its migrations (2: probe checksums; 3: pad coverage and the oracle's probes).
+// Schema 1 and its migrations (2: probe checksums; 3: pad coverage and the oracle's probes; 4:
+// the oracle probes' pad records).
 // Timestamps: `*_wall` ISO 8601 UTC text, `*_mono_ns` steady clock nanoseconds. Grasp poses are
 // base frame: position (m) and quaternion (w, x, y, z).
 
@@ -235,9 +236,23 @@ CREATE TABLE oracle_probes(
 CREATE INDEX oracle_probes_by_trial ON oracle_probes(trial_id, pool_id);
 )SQL";
 
+// Schema 4: the oracle's probes keep what the pads recorded (as the probes table does, with a
+// checksum over the same values), so that settings of the analysis (the GLCM, the descriptor)
+// can be re-measured on them without probing again (a sweep, docs/architecture.md "Sweeps").
+// NULL on rows written by schema 3 (figures only).
+inline const char* kSchemaV4 = R"SQL(
+ALTER TABLE oracle_probes ADD COLUMN fault_step TEXT NOT NULL DEFAULT '';
+ALTER TABLE oracle_probes ADD COLUMN width_m REAL;
+ALTER TABLE oracle_probes ADD COLUMN pad0_pressure_kpa BLOB;
+ALTER TABLE oracle_probes ADD COLUMN pad1_pressure_kpa BLOB;
+ALTER TABLE oracle_probes ADD COLUMN pad0_contacts BLOB;
+ALTER TABLE oracle_probes ADD COLUMN pad1_contacts BLOB;
+ALTER TABLE oracle_probes ADD COLUMN probe_checksum_fnv1a64 TEXT NOT NULL DEFAULT '';
+)SQL";
+
 // migrations[k] takes a database from schema k to k + 1 (0 = empty file).
 inline const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> all{kSchemaV1, kSchemaV2, kSchemaV3};
+  static const std::vector<const char*> all{kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4};
   return all;
 }
 

@@ -49,14 +49,6 @@ double realOrNaN(const SQLite::Column& c) {
   return c.isNull() ? std::numeric_limits<double>::quiet_NaN() : c.getDouble();
 }
 
-}  // namespace detail
-
-using detail::bindReal;
-using detail::inTransaction;
-using detail::realOrNaN;
-
-namespace {
-
 std::string matrixBlob(const Eigen::MatrixXd& m) {
   const PadGeometry g;
   PALPATE_CHECK(m.rows() == g.rows && m.cols() == g.cols,
@@ -125,7 +117,17 @@ std::string columnBytes(const SQLite::Column& c) {
   return std::string(static_cast<const char*>(c.getBlob()), static_cast<std::size_t>(c.getBytes()));
 }
 
-}  // namespace
+}  // namespace detail
+
+using detail::bindReal;
+using detail::blobMatrix;
+using detail::blobPoints;
+using detail::columnBytes;
+using detail::inTransaction;
+using detail::matrixBlob;
+using detail::pointsBlob;
+using detail::probeChecksum;
+using detail::realOrNaN;
 
 std::int64_t SessionStore::insertEvent(std::int64_t trial_id, const std::string& kind, int grasp_id,
                                        const nlohmann::json& payload) {

@@ -2,11 +2,15 @@
 
 // Private helpers shared by the session store's source files.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
 #include <variant>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include <nlohmann/json.hpp>
 
@@ -57,6 +61,18 @@ void inTransaction(SQLite::Database& db, const std::string& path, const std::str
 // NaN (a missing value) is stored as NULL and read back as NaN.
 void bindReal(SQLite::Statement& s, int index, double v);
 double realOrNaN(const SQLite::Column& c);
+
+// A probe's pads as stored: a pressure image as row-major doubles (throws for a wrong size),
+// contact points as x, y, z doubles; a column's bytes; the FNV-1a 64 checksum of a probe row
+// over its values in column order (session_store_steps.cpp).
+std::string matrixBlob(const Eigen::MatrixXd& m);
+Eigen::MatrixXd blobMatrix(const SQLite::Column& c);
+std::string pointsBlob(const std::vector<Eigen::Vector3d>& points);
+std::vector<Eigen::Vector3d> blobPoints(const SQLite::Column& c);
+std::string columnBytes(const SQLite::Column& c);
+std::string probeChecksum(int grasp_id, bool ok, const std::string& fault,
+                          const std::string& fault_step, double width_m,
+                          const std::array<const std::string*, 4>& blobs);
 
 Pose poseFromJson(const nlohmann::json& j);  // 16 numbers, row-major
 nlohmann::json poseToJson(const Pose& pose);

@@ -14,6 +14,7 @@
 
 #include "palpate/core/error.h"
 #include "palpate/core/method_params.h"
+#include "palpate/study/analysis_settings.h"
 #include "palpate/study/camera_settings.h"
 #include "study_util.h"
 
@@ -256,6 +257,18 @@ void parsePose(const Checker& c, const YAML::Node& node, PoseRandomization& pose
   range("yaw_range_deg", pose.yaw_range_deg, 180.0);
 }
 
+// The analysis section (analysis_settings.h), validated here for every command; an error names
+// the key with its line when the key is in the file.
+void parseAnalysis(const Checker& c, const YAML::Node& node, StudyDefinition& def) {
+  if (!node.IsMap()) c.fail(node, "analysis", "expected a mapping (glcm, descriptor)");
+  def.analysis = yamlToJson(c, node, "analysis");
+  try {
+    analysisSettingsFromJson(def.analysis);
+  } catch (const Error& e) {
+    c.fail(node, "analysis", e.what());
+  }
+}
+
 ObjectSpec parseObject(const Checker& c, const YAML::Node& node, std::size_t i) {
   const std::string where = "objects[" + std::to_string(i) + "]";
   if (!node.IsMap()) c.fail(node, where, "expected a mapping with name, mesh, capture");
@@ -411,7 +424,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   c.onlyKeys(root, "",
              {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera", "hand",
               "trials_per_object", "pose_randomization", "counterbalance", "conditions", "objects",
-              "participants", "method"});
+              "participants", "method", "analysis"});
   StudyDefinition def;
   def.source_path = fs::absolute(path).lexically_normal().string();
   def.source_text = text;
@@ -526,6 +539,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   } catch (const Error& e) {
     c.fail(root["method"] ? root["method"] : root, "method", e.what());
   }
+  if (root["analysis"]) parseAnalysis(c, root["analysis"], def);
 
   const YAML::Node& objects = root["objects"];
   if (!objects || !objects.IsSequence() || objects.size() == 0) {

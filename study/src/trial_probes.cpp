@@ -8,6 +8,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/glcm.h"
 #include "palpate/study/analysis.h"
+#include "palpate/study/analysis_settings.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -15,7 +16,6 @@ namespace palpate::study {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 
 // One metric row of the trial (analysis.h's MetricRecord carries no trial id).
 struct Metric {
@@ -71,7 +71,8 @@ std::string faultText(const ProbeResult& p) {
 }
 
 // The row of a probe before the metrics: contact taxels and core's probe entropy.
-TrialProbeRow rowOf(const ProbeResult& p, const std::vector<std::string>& conditions) {
+TrialProbeRow rowOf(const ProbeResult& p, const std::vector<std::string>& conditions,
+                    const GlcmParams& glcm) {
   TrialProbeRow r;
   r.grasp_id = p.grasp_id;
   r.conditions = conditions;
@@ -84,7 +85,7 @@ TrialProbeRow rowOf(const ProbeResult& p, const std::vector<std::string>& condit
     return r;
   }
   try {
-    r.entropy_bits = probeEntropy(p).probe;
+    r.entropy_bits = probeEntropy(p, glcm).probe;
   } catch (const Error& e) {
     r.entropy_missing_reason = e.what();
   }
@@ -110,6 +111,7 @@ TrialProbes loadTrialProbes(const SessionStore& store, std::int64_t trial_id) {
   const TrialRow trial = store.trial(trial_id);  // throws for an unknown trial
   TrialProbes out;
   out.trial_id = trial_id;
+  out.glcm = analysisSettingsFromJson(store.definition().analysis).glcm;
   std::vector<StoredSelection> sels = store.selections(trial_id);
   std::stable_sort(sels.begin(), sels.end(),
                    [](const StoredSelection& a, const StoredSelection& b) {
@@ -135,7 +137,7 @@ TrialProbes loadTrialProbes(const SessionStore& store, std::int64_t trial_id) {
     for (int id : s.grasp_ids) {
       const auto p = probes.find(id);
       if (p == probes.end()) continue;  // not executed (yet)
-      TrialProbeRow r = rowOf(p->second, sets_of[id]);
+      TrialProbeRow r = rowOf(p->second, sets_of[id], out.glcm);
       if (human) {
         // Every condition grasp paired with this participant grasp; its entropy as the metric
         // rows recorded it for the reference side.
@@ -199,7 +201,7 @@ std::size_t addExecutedProbe(TrialProbes& probes, const ProbeResult& probe) {
       listed = true;  // read from the store already, perhaps with the metrics' figures: kept
       continue;
     }
-    TrialProbeRow r = rowOf(probe, sets);
+    TrialProbeRow r = rowOf(probe, sets, probes.glcm);
     if (r.probe.ok) r.pairing_note = "the trial's metrics are not computed yet";
     // Keep the set's order: before the first listed row that comes later in the set.
     const auto pos = std::find(g.grasp_ids.begin(), g.grasp_ids.end(), probe.grasp_id);

@@ -63,6 +63,7 @@ SimFaultKind simFaultKindFromString(const std::string& text) {
 SimBackendParams simBackendParams(const StudyDefinition& def) {
   SimBackendParams p;
   p.method = methodParamsFromJson(def.method);
+  p.analysis = analysisSettingsFromJson(def.analysis);
   if (!def.hand_geometry.empty()) p.hand = loadHandGeometry(def.hand_geometry);
   const json& bp = def.backend_params;
   if (bp.contains("sim_faults")) {
@@ -371,7 +372,7 @@ ProbeResult SimTrialBackend::probe(const CaptureResult& capture, const Grasp& gr
 std::vector<MatchMetrics> SimTrialBackend::compare(
     const std::vector<Grasp>& reference, const std::vector<ProbeResult>& reference_probes,
     const std::vector<Grasp>& compared, const std::vector<ProbeResult>& compared_probes) {
-  return methodCompare(reference, reference_probes, compared, compared_probes);
+  return methodCompare(reference, reference_probes, compared, compared_probes, params_.analysis);
 }
 
 }  // namespace palpate::study

@@ -12,6 +12,7 @@
 #include "palpate/core/hand_geometry.h"
 #include "palpate/core/method_params.h"
 #include "palpate/hardware/kinematics.h"
+#include "palpate/study/analysis_settings.h"
 #include "palpate/study/trial_backend.h"
 
 namespace palpate::study {
@@ -34,11 +35,13 @@ GraspPool methodPoolWith(const CaptureResult& capture, const MethodParams& metho
 AlgorithmSelection methodSelection(const CaptureResult& capture, const GraspPool& pool,
                                    const MethodParams& method);
 
-// TrialBackend::compare with core's computeTrialMetrics and compareTactile: a faulted probe's
-// tactile figures are missing (NaN) with the reason.
+// TrialBackend::compare with core's computeTrialMetrics and compareTactile, measured with the
+// study's analysis settings (GLCM, descriptor): a faulted probe's tactile figures are missing
+// (NaN) with the reason.
 std::vector<MatchMetrics> methodCompare(const std::vector<Grasp>& reference,
                                         const std::vector<ProbeResult>& reference_probes,
                                         const std::vector<Grasp>& compared,
-                                        const std::vector<ProbeResult>& compared_probes);
+                                        const std::vector<ProbeResult>& compared_probes,
+                                        const AnalysisSettings& analysis = {});
 
 }  // namespace palpate::study

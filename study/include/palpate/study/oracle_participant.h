@@ -6,7 +6,8 @@
 // on the simulated robot (the same seeds as the execution step, so its probe of a grasp equals
 // that grasp's executed probe), records those probes as its own (SessionStore::
 // commitOracleProbes; kept apart from the conditions' probes and from human data), ranks them
-// by GLCM entropy of both pads (eq. 5-6; ties by contact area, rankByInformativeness) and
+// by GLCM entropy of both pads (eq. 5-6 with the study's `analysis.glcm`; ties by contact area,
+// rankByInformativeness) and
 // selects the n_a most informative reachable grasps, then confirms. Recorded as scripted.
 // A resumed selection reuses the stored probes and picks the same grasps.
 
@@ -31,6 +32,7 @@ class OracleParticipant : public Subject {
  private:
   SessionStore& store_;
   TrialBackend& backend_;
+  GlcmParams glcm_;  // the study's analysis section: what "informative" is measured with
   std::map<std::int64_t, std::vector<int>> picks_;  // trial id -> the ids it selects, in order
 };
 

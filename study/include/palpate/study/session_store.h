@@ -36,8 +36,9 @@ namespace detail {
 struct StoreSql;
 }
 
-// 2: probes.checksum_fnv1a64; 3: pool_grasps.pad_coverage and oracle_probes (with checksums).
-inline constexpr int kSchemaVersion = 3;
+// 2: probes.checksum_fnv1a64; 3: pool_grasps.pad_coverage and oracle_probes (with checksums);
+// 4: the oracle probes' pad records.
+inline constexpr int kSchemaVersion = 4;
 
 // Steps of a trial, in protocol order; a trial row's `step` is the next one to do.
 enum class TrialStep { kCapture, kPool, kSelect, kSubject, kExecute, kMetrics, kDone };
@@ -229,8 +230,15 @@ class SessionStore {
 
   // ---- the oracle participant's own probes of the whole pool (session_store_oracle.cpp) ----
   // All of a trial's at once, one transaction, for its current pool; kept apart from `probes`.
-  void commitOracleProbes(std::int64_t trial_id, const std::vector<OracleProbe>& probes);
+  // `observations` (empty, or one per figure in the same order) are what the pads recorded, kept
+  // so that the figures can be re-measured with other analysis settings.
+  void commitOracleProbes(std::int64_t trial_id, const std::vector<OracleProbe>& probes,
+                          const std::vector<ProbeResult>& observations = {});
   std::vector<OracleProbe> oracleProbes(std::int64_t trial_id) const;  // current pool, by id
+  // The recorded observations of the current pool's oracle probes, by grasp id, checksums
+  // verified; empty when the trial has none. Throws palpate::Error when the figures were stored
+  // without them (a store written before schema 4).
+  std::vector<ProbeResult> oracleObservations(std::int64_t trial_id) const;
   // Every table's rows in primary-key order without the columns named in `skip_columns` and
   // without the tables in `skip_tables`, as text (tests compare two stores with it).
   std::string dump(const std::vector<std::string>& skip_tables,

@@ -87,6 +87,9 @@ struct StudyDefinition {
   // The method's parameters (saliency, poses, pool, selection), opaque here: passed to the backend
   // and stored verbatim for provenance. YAML mapping converted to JSON.
   nlohmann::json method = nlohmann::json::object();
+  // How stored probes are measured (GLCM, descriptor; analysis_settings.h), as written; {} =
+  // core's defaults. Validated when loaded.
+  nlohmann::json analysis = nlohmann::json::object();
   // Backend-specific settings (e.g. the fake backend's latency), also stored.
   nlohmann::json backend_params = nlohmann::json::object();
   // The wrist camera a study captures from (camera_settings.h; docs/camera.md "In a study

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "palpate/core/glcm.h"
 #include "palpate/study/session_store.h"
 
 namespace palpate::study {
@@ -59,6 +60,7 @@ struct TrialProbes {
   std::vector<TrialProbeGroup> groups;  // the participant's first, then the study's conditions
   std::size_t probes = 0;               // distinct executed probes in the groups
   std::size_t oracle_probes = 0;        // the oracle's own pool probes (not in the groups)
+  GlcmParams glcm;  // the study's analysis.glcm: the entropy of a probe before the metrics
   bool empty() const { return probes == 0; }
   // The row of `grasp_id` in the group of `condition`; nullptr when absent.
   const TrialProbeRow* find(const std::string& condition, int grasp_id) const;

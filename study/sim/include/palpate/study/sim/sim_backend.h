@@ -36,6 +36,7 @@
 #include "palpate/hardware/sim/mesh_bvh.h"
 #include "palpate/hardware/sim/sim_camera.h"
 #include "palpate/core/method_params.h"
+#include "palpate/study/analysis_settings.h"
 #include "palpate/study/trial_backend.h"
 
 namespace palpate::study {
@@ -63,6 +64,7 @@ struct SimFault {
 
 struct SimBackendParams {
   MethodParams method;
+  AnalysisSettings analysis;  // def.analysis: how compare measures the probes
   HandGeometry hand = robotiqHandE();
   ScenePrep scene;              // base_from_camera is set per capture
   hw::ProbeParams probe;
