@@ -28,7 +28,6 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-
 }  // namespace
 
 double normalizedInformativeness(double x, double chance, double oracle) {
@@ -88,6 +87,38 @@ InformativenessReport summarizeInformativeness(std::vector<InformativenessTrial>
   return rep;
 }
 
+InformativenessTrial informativenessTrial(const TrialRow& t, const std::vector<OracleProbe>& pool,
+                                          const std::vector<int>& oracle_set,
+                                          const std::map<std::string, std::vector<double>>& rows) {
+  InformativenessTrial it;
+  it.participant = t.participant;
+  it.object = t.object;
+  it.trial = t.trial_index + 1;
+  std::map<int, double> entropy;
+  std::vector<double> values;
+  for (const auto& p : pool) {
+    if (p.ok && std::isfinite(p.entropy_bits)) {
+      values.push_back(p.entropy_bits);
+      entropy[p.grasp_id] = p.entropy_bits;
+    } else {
+      ++it.pool_faults;
+    }
+  }
+  it.pool_probes = values.size();
+  it.chance = meanOf(values);
+  it.pool_p10 = quantile(values, 0.1);
+  it.pool_median = quantile(values, 0.5);
+  it.pool_p90 = quantile(values, 0.9);
+  std::vector<double> picked;
+  for (int id : oracle_set) {
+    const auto e = entropy.find(id);
+    picked.push_back(e == entropy.end() ? kNaN : e->second);
+  }
+  it.oracle = meanOf(picked);
+  for (const auto& [cond, v] : rows) it.condition_entropy[cond] = meanOf(v);
+  return it;
+}
+
 InformativenessReport loadInformativeness(const SessionStore& store,
                                           const AnalysisOptions& options) {
   std::map<std::int64_t, bool> pilot;
@@ -100,34 +131,11 @@ InformativenessReport loadInformativeness(const SessionStore& store,
     if (pilot[t.participant_id] && !options.include_pilot) continue;
     const std::vector<OracleProbe> probes = store.oracleProbes(t.id);
     if (probes.empty()) continue;
-    InformativenessTrial it;
-    it.participant = t.participant;
-    it.object = t.object;
-    it.trial = t.trial_index + 1;
-    std::map<int, double> entropy;
-    std::vector<double> pool;
-    for (const auto& p : probes) {
-      if (p.ok && std::isfinite(p.entropy_bits)) {
-        pool.push_back(p.entropy_bits);
-        entropy[p.grasp_id] = p.entropy_bits;
-      } else {
-        ++it.pool_faults;
-      }
-    }
-    it.pool_probes = pool.size();
-    it.chance = meanOf(pool);
-    it.pool_p10 = quantile(pool, 0.1);
-    it.pool_median = quantile(pool, 0.5);
-    it.pool_p90 = quantile(pool, 0.9);
-    std::vector<double> picked;
+    std::vector<int> picked;
     for (const auto& s : store.selections(t.id)) {
-      if (s.condition != "human") continue;
-      for (int id : s.grasp_ids) {
-        const auto e = entropy.find(id);
-        picked.push_back(e == entropy.end() ? kNaN : e->second);
-      }
+      if (s.condition == "human")
+        picked.insert(picked.end(), s.grasp_ids.begin(), s.grasp_ids.end());
     }
-    it.oracle = meanOf(picked);
     const SqlTable rows = detail::StoreSql::query(
         store, "SELECT condition, entropy_bits FROM metrics WHERE trial_id = " +
                    std::to_string(t.id) + " ORDER BY id");
@@ -139,8 +147,7 @@ InformativenessReport loadInformativeness(const SessionStore& store,
         conditions.push_back(cond);
       }
     }
-    for (const auto& [cond, v] : by_condition) it.condition_entropy[cond] = meanOf(v);
-    trials.push_back(std::move(it));
+    trials.push_back(informativenessTrial(t, probes, picked, by_condition));
   }
   return summarizeInformativeness(std::move(trials), conditions);
 }

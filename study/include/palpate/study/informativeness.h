@@ -66,6 +66,13 @@ InformativenessReport summarizeInformativeness(std::vector<InformativenessTrial>
                                                std::uint64_t seed = 1,
                                                const BootstrapParams& bootstrap = {});
 
+// One oracle trial's figures: chance and the pool's distribution from its oracle probes, the
+// oracle's value from the grasps of `oracle_set`, each condition's mean of its probes' entropies
+// (`condition_entropies`: condition -> one entropy per metric row, NaN when missing).
+InformativenessTrial informativenessTrial(
+    const TrialRow& trial, const std::vector<OracleProbe>& pool, const std::vector<int>& oracle_set,
+    const std::map<std::string, std::vector<double>>& condition_entropies);
+
 // Finished trials that have oracle probes (SessionStore::oracleProbes), as AnalysisOptions
 // includes them; condition entropies from the metric rows (the executed probes).
 InformativenessReport loadInformativeness(const SessionStore& store,
