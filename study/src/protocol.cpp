@@ -40,16 +40,7 @@ std::vector<Grasp> graspsOf(const GraspPool& pool, const std::vector<int>& ids,
   return out;
 }
 
-std::vector<ProbeResult> probesOf(const std::vector<ProbeResult>& all,
-                                  const std::vector<int>& ids) {
-  std::vector<ProbeResult> out;
-  for (int id : ids) {
-    for (const auto& p : all) {
-      if (p.grasp_id == id) out.push_back(p);
-    }
-  }
-  return out;
-}
+using detail::probesOfIds;
 
 // The backend's missing reasons call the two sides "compared" and "reference"; the stored ones
 // name the condition and the participant.
@@ -325,7 +316,7 @@ void ProtocolEngine::doMetrics(const TrialRow& t) {
   const StoredSelection* human_sel = findSelection(sels, kHumanSelection);
   PALPATE_CHECK(human_sel, "metrics without the subject's selection");
   const auto human = graspsOf(pool, human_sel->grasp_ids, GraspSource::kHuman);
-  const auto human_probes = probesOf(probes, human_sel->grasp_ids);
+  const auto human_probes = probesOfIds(probes, human_sel->grasp_ids);
   std::vector<SessionStore::MetricRow> rows;
   for (Condition cond : def_.conditions) {
     const StoredSelection* s = findSelection(sels, toString(cond));
@@ -334,7 +325,7 @@ void ProtocolEngine::doMetrics(const TrialRow& t) {
         graspsOf(pool, s->grasp_ids,
                  cond == Condition::kAlgorithm ? GraspSource::kAlgorithm : GraspSource::kPool);
     const auto matches =
-        backend_.compare(human, human_probes, grasps, probesOf(probes, s->grasp_ids));
+        backend_.compare(human, human_probes, grasps, probesOfIds(probes, s->grasp_ids));
     PALPATE_CHECK(matches.size() == grasps.size(), "the backend compared "
                                                        << matches.size() << " of " << grasps.size()
                                                        << " grasps");
@@ -356,7 +347,7 @@ void ProtocolEngine::doMetrics(const TrialRow& t) {
     if (!other_human) continue;
     const GraspPool other_pool = store_.pool(*store_.currentPoolId(other.id));
     const auto reference = graspsOf(other_pool, other_human->grasp_ids, GraspSource::kHuman);
-    const auto reference_probes = probesOf(store_.probes(other.id), other_human->grasp_ids);
+    const auto reference_probes = probesOfIds(store_.probes(other.id), other_human->grasp_ids);
     for (const auto& m : backend_.compare(reference, reference_probes, human, human_probes)) {
       agreement.push_back({other.id, m});
     }

@@ -85,7 +85,9 @@ namespace {
 void writeFileDurably(const std::string& path, const std::string& bytes) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  const fs::path tmp = target.string() + ".tmp";
+  // The process's own temporary name: two processes writing one file at once (the shards of a
+  // sweep writing its plan) never write into each other's.
+  const fs::path tmp = target.string() + ".tmp" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("open", tmp.string());
   std::size_t done = 0;
@@ -116,6 +118,17 @@ void writeFileDurably(const std::string& path, const std::string& bytes) {
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+std::vector<ProbeResult> probesOfIds(const std::vector<ProbeResult>& all,
+                                     const std::vector<int>& ids) {
+  std::vector<ProbeResult> out;
+  for (int id : ids) {
+    for (const auto& p : all) {
+      if (p.grasp_id == id) out.push_back(p);
+    }
+  }
+  return out;
 }
 
 }  // namespace palpate::study::detail

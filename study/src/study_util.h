@@ -4,6 +4,9 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "palpate/study/trial_backend.h"
 
 namespace palpate::study::detail {
 
@@ -23,11 +26,15 @@ std::string wallClockNow();
 // Monotonic clock (std::chrono::steady_clock) in nanoseconds.
 std::int64_t monotonicNowNs();
 
-// Writes `bytes` to `path` durably: temporary file in the same folder, fsync, rename, fsync of the
-// folder. A crash leaves either the old file or the new one, never a torn one. Throws
-// palpate::Error naming the path and errno's text (e.g. "No space left on device").
+// Writes `bytes` to `path` durably: temporary file of this process in the same folder, fsync,
+// rename, fsync of the folder. A crash leaves either the old file or the new one, never a torn one.
+// Throws palpate::Error naming the path and errno's text (e.g. "No space left on device").
 void writeFileDurably(const std::string& path, const std::string& bytes);
 
 std::string readFile(const std::string& path);  // throws palpate::Error
+
+// The probes of `ids` among `all`, in the order of `ids` (a grasp without a probe is left out).
+std::vector<ProbeResult> probesOfIds(const std::vector<ProbeResult>& all,
+                                     const std::vector<int>& ids);
 
 }  // namespace palpate::study::detail

@@ -11,6 +11,7 @@
 #include "palpate/core/error.h"
 #include "palpate/study/oracle_probe.h"
 #include "palpate/study/sweep.h"
+#include "study_util.h"
 #include "summary_stats.h"
 
 namespace palpate::study {
@@ -37,16 +38,7 @@ std::vector<Grasp> graspsOf(const GraspPool& pool, const std::vector<int>& ids) 
   return out;
 }
 
-std::vector<ProbeResult> probesOf(const std::vector<ProbeResult>& all,
-                                  const std::vector<int>& ids) {
-  std::vector<ProbeResult> out;
-  for (int id : ids) {
-    for (const auto& p : all) {
-      if (p.grasp_id == id) out.push_back(p);
-    }
-  }
-  return out;
-}
+using detail::probesOfIds;
 
 // One finished trial's reference set under the settings: the recorded picks, or on an oracle
 // trial the picks the oracle makes with this GLCM from its recorded pool probes (with those
@@ -66,7 +58,7 @@ Reference referenceOf(const SessionStore& store, const TrialRow& t, const GraspP
   const std::vector<ProbeResult> pool_probes = store.oracleObservations(t.id);
   if (pool_probes.empty()) {
     r.ids = human->grasp_ids;
-    r.probes = probesOf(probes, r.ids);
+    r.probes = probesOfIds(probes, r.ids);
     return r;
   }
   const PadGeometry pad;
@@ -74,7 +66,7 @@ Reference referenceOf(const SessionStore& store, const TrialRow& t, const GraspP
     r.pool_figures.push_back(oracleFigures(p, pad.pitchX() * pad.pitchY(), a.glcm));
   }
   r.ids = oraclePicks(r.pool_figures, pool, t.n_a);
-  r.probes = probesOf(pool_probes, r.ids);
+  r.probes = probesOfIds(pool_probes, r.ids);
   return r;
 }
 
@@ -173,7 +165,7 @@ json combinationResults(const SessionStore& store, TrialBackend& backend, const 
       const StoredSelection* s = selectionOf(sels, cond);
       PALPATE_CHECK(s, "condition " << cond << " has no selection in trial " << t.id);
       const auto matches = backend.compare(reference, ref.probes, graspsOf(pool, s->grasp_ids),
-                                           probesOf(probes, s->grasp_ids));
+                                           probesOfIds(probes, s->grasp_ids));
       for (const MatchMetrics& m : matches) {
         records.push_back(recordOf(t, p, objects.at(t.object_index), t.object_index, cond, m));
         entropies[cond].push_back(m.entropy_bits);

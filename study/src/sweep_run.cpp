@@ -1,9 +1,6 @@
 // Running a shard of a sweep (sweep.h): its stores through the protocol engine as `study run`
 // does, then each finished store's combinations recomputed and written.
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +12,7 @@
 #include "palpate/study/protocol.h"
 #include "palpate/study/scripted_participant.h"
 #include "palpate/study/sweep.h"
+#include "study_util.h"
 
 namespace palpate::study {
 
@@ -22,37 +20,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// Written under a name of this process, flushed to disk, then renamed over `path`: a reader sees
-// the old file or the whole new one, never a part; two processes writing the same bytes at once
-// leave those bytes.
-void writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw Error("cannot write '" + tmp + "'; check that the sweep folder is writable");
-  }
-  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error("cannot write '" + path + "': " + ec.message());
-  }
-}
-
-std::string readText(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
 
 std::unique_ptr<TrialBackend> backendFor(const SweepRunOptions& o, const StudyDefinition& def) {
   const std::string name = o.backend.empty() ? std::string(toString(def.backend)) : o.backend;
@@ -115,7 +82,7 @@ void writeResults(const StudyDefinition& def, const SweepPlan& plan, const std::
     for (const auto& [k, v] : c.settings) settings[k] = v;
     r["combination"] = {
         {"name", c.name}, {"store", c.store}, {"default", c.is_default}, {"settings", settings}};
-    writeAtomically(sweepResultsPath(dir, c.name), r.dump(2) + "\n");
+    detail::writeFileDurably(sweepResultsPath(dir, c.name), r.dump(2) + "\n");
     ++written;
   }
 }
@@ -130,13 +97,13 @@ void prepareSweepFolder(const std::string& dir, const SweepPlan& plan) {
   const std::string path = (fs::path(dir) / "sweep.json").string();
   const std::string text = sweepPlanJson(plan).dump(2) + "\n";
   if (fs::exists(path)) {
-    if (readText(path) == text) return;
+    if (detail::readFile(path) == text) return;
     throw Error("'" + dir +
                 "' holds another sweep (its sweep.json differs: other keys, values, "
                 "design or study file); give this sweep another --out folder");
   }
-  writeAtomically(path, text);
-  if (readText(path) != text) {
+  detail::writeFileDurably(path, text);
+  if (detail::readFile(path) != text) {
     throw Error("'" + dir +
                 "': another sweep was started in this folder at the same time; give "
                 "each sweep its own --out folder");

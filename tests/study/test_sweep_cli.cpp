@@ -122,6 +122,12 @@ TEST(SweepCli, TwoShardsInParallelGiveTheUnshardedReportAndAKilledShardResumes) 
   std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 400));
   ::kill(k, SIGKILL);
   waitExit(k);
+  // The kill landed before the shard's end: some of its results were still to be written.
+  int results = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(dir / "killed") / "results")) {
+    results += e.path().extension() == ".json";  // not a temporary file the kill left
+  }
+  EXPECT_LT(results, 4) << "the kill came after shard 2 had finished";
   ASSERT_EQ(waitExit(spawnPalpate(sweepArgs(yaml, dir / "killed", "2/2"))), 0);
   expectSameReport(whole, reportOf(dir / "killed", dir / "report_killed"));
 }
@@ -137,10 +143,9 @@ TEST(SweepCli, AnotherSweepInTheSameFolderIsRefused) {
   args[4] = "analysis.glcm.levels=8,32";
   EXPECT_EQ(waitExit(spawnPalpate(args, dir / "err.txt")), 2);
   EXPECT_THAT(readAll(dir / "err.txt"), HasSubstr("holds another sweep"));
-  EXPECT_EQ(waitExit(spawnPalpate(
-                {"study", "sweep-report", (dir / "none").string(), "--out", (dir / "r").string()},
-                dir / "err2.txt")),
-            2);
+  const std::vector<std::string> report = {"study", "sweep-report", dir / "none", "--out",
+                                           dir / "r"};
+  EXPECT_EQ(waitExit(spawnPalpate(report, dir / "err2.txt")), 2);
 }
 
 }  // namespace
