@@ -109,7 +109,11 @@ std::vector<std::string> writeSweepPlots(const std::vector<study::SweepPlot>& pl
       "\n## Plots\n\nEach metric against each varied key (the other keys as "
       "each plot's caption says); the dashed line is the study's value.\n\n";
   for (const study::SweepPlot& p : plots) {
-    if (p.x.empty()) continue;
+    bool any = false;  // a metric no finished combination has (e.g. no oracle trials): no plot
+    for (const auto& series : p.series) {
+      for (double y : series.y) any = any || std::isfinite(y);
+    }
+    if (p.x.empty() || !any) continue;
     const std::string key = p.key.substr(p.key.find('.') + 1);
     const std::string stem = p.metric + "__" + key;
     QCustomPlot plot;
