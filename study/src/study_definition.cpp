@@ -15,6 +15,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/method_params.h"
 #include "palpate/core/saliency_scores.h"
+#include "palpate/study/analysis_settings.h"
 #include "palpate/study/camera_settings.h"
 #include "study_util.h"
 
@@ -285,6 +286,18 @@ OperationSettings parseOperation(const Checker& c, const YAML::Node& node) {
   return op;
 }
 
+// The analysis section (analysis_settings.h), validated here for every command; an error names
+// the key with its line when the key is in the file.
+void parseAnalysis(const Checker& c, const YAML::Node& node, StudyDefinition& def) {
+  if (!node.IsMap()) c.fail(node, "analysis", "expected a mapping (glcm, descriptor)");
+  def.analysis = yamlToJson(c, node, "analysis");
+  try {
+    analysisSettingsFromJson(def.analysis);
+  } catch (const Error& e) {
+    c.fail(node, "analysis", e.what());
+  }
+}
+
 ObjectSpec parseObject(const Checker& c, const YAML::Node& node, std::size_t i) {
   const std::string where = "objects[" + std::to_string(i) + "]";
   if (!node.IsMap()) c.fail(node, where, "expected a mapping with name, mesh, capture");
@@ -473,7 +486,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
              {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera",
               "hand", "trials_per_object", "pose_randomization", "counterbalance", "conditions",
               "objects", "participants", "method", "operation",
-              "tasks"});
+              "tasks", "analysis"});
   StudyDefinition def;
   def.source_path = fs::absolute(path).lexically_normal().string();
   def.source_text = text;
@@ -590,6 +603,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   } catch (const Error& e) {
     c.fail(root["method"] ? root["method"] : root, "method", e.what());
   }
+  if (root["analysis"]) parseAnalysis(c, root["analysis"], def);
 
   const YAML::Node& objects = root["objects"];
   if (!objects || !objects.IsSequence() || objects.size() == 0) {
