@@ -8,9 +8,9 @@
 
 #include "command_registry.h"
 #include "gui_inputs.h"
-#include "palpate/core/file_formats.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/saliency.h"
 #include "palpate/widgets/offscreen_render.h"
 
@@ -35,6 +35,7 @@ struct RenderCliOptions {
   bool no_color_bar = false;
   bool subject_view = false;
   bool no_depth_shading = false;
+  std::string object = "surface";
 };
 
 widgets::StandardView viewFromString(const std::string& text) {
@@ -53,7 +54,9 @@ void runRender(const RenderCliOptions& o) {
   const LoadedCloud loaded = loadCloud(o.cloud, load);
   widgets::SceneContent content;
   content.cloud = loaded.cloud;
+  content.grid = loaded.grid;  // a stored capture's depth grid: drawn as its surface
   widgets::RenderOptions options;
+  options.style = widgets::objectStyleFromString(o.object);
   options.width = o.width;
   options.height = o.height;
   options.point_size = o.point_size;
@@ -68,11 +71,15 @@ void runRender(const RenderCliOptions& o) {
       throw Error("--subject-view shows the RGB layer; drop --layer " + o.layer);
     }
     if (!o.selection.empty() || !o.poses.empty()) {
-      throw Error("--subject-view shows no algorithm picks and no tactile poses; drop --selection "
-                  "and --poses");
+      throw Error(
+          "--subject-view shows no algorithm picks and no tactile poses; drop --selection "
+          "and --poses");
     }
     options.color_bar = false;
     options.algorithm_picks = false;
+    // Drawn as the live view draws it: headlight shading, no eye-dome lighting.
+    options.depth_shading = false;
+    options.surface_shading = true;
   }
 
   const std::string source = o.layer_file.empty() ? o.cloud : o.layer_file;
@@ -122,7 +129,8 @@ void runRender(const RenderCliOptions& o) {
   if (!o.pool.empty()) content.grasps = loadGraspPool(o.pool).grasps;
   if (!o.poses.empty()) content.tactile_poses = loadTactilePoses(o.poses);
   if (!o.selection.empty()) content.algorithm_pick_ids = loadSelectionIds(o.selection);
-  if (!o.subject_ids.empty()) content.subject_pick_ids = parseGraspIdList(o.subject_ids, "--subject");
+  if (!o.subject_ids.empty())
+    content.subject_pick_ids = parseGraspIdList(o.subject_ids, "--subject");
 
   const widgets::RenderedImage image = widgets::renderOffscreen(content, options);
   widgets::writePng(image, o.out);
@@ -168,9 +176,14 @@ const RegisterCommand kRegister("render", [](CLI::App& parent) {
   cmd->add_option("--pool-opacity", o->pool_opacity, "Opacity of the pool's markers, 0-1")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--subject-view", o->subject_view,
-                "The subject's default view: RGB and the pool's markers (with --pool), no "
-                "algorithm picks; without --pool the object alone from the same camera");
+                "The subject's view as the live view draws it: RGB, headlight-shaded, the pool's "
+                "marks (with --pool), no algorithm picks; without --pool the object alone from "
+                "the same camera");
   cmd->add_flag("--no-depth-shading", o->no_depth_shading, "Without eye-dome lighting");
+  cmd->add_option("--object", o->object,
+                  "How the object is drawn: surface (triangles over a capture's depth grid, else "
+                  "splats) | points")
+      ->check(CLI::IsMember({"surface", "points"}));
   cmd->add_option("--units", o->units, "Units of the cloud file: m | mm");
   cmd->add_flag("--no-color-bar", o->no_color_bar, "Hide the saliency colour bar");
   cmd->callback([o] { runRender(*o); });

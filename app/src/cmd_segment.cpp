@@ -66,7 +66,10 @@ SegmentRow segmentOne(const SegmentOptions& o, const std::string& input, const s
   Cloud coloured;
   for (const auto& obj : scene.objects) {
     files.push_back("object_" + std::to_string(obj.index) + ".pcd");
-    saveCloud((fs::path(out) / files.back()).string(), *obj.cloud);
+    // With each point's cell of the organized input (if it is), so the view draws the object as
+    // a surface (docs/architecture.md "The object's depth grid").
+    saveCloud((fs::path(out) / files.back()).string(), *obj.cloud,
+              gridCells(*loaded.cloud, obj.indices));
     for (PointT p : obj.cloud->points) {
       labelColor(obj.index, p.r, p.g, p.b);
       coloured.push_back(p);

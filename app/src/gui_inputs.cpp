@@ -10,7 +10,12 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <QPoint>
+#include <QWidget>
+#include <nlohmann/json.hpp>
+
 #include "palpate/core/error.h"
+#include "palpate/widgets/cloud_view.h"
 
 namespace palpate::app {
 namespace {
@@ -123,6 +128,46 @@ std::vector<double> readPointProperty(const std::string& path, const std::string
     out[i] = fieldValue(blob.data.data() + i * blob.point_step + f->offset, f->datatype);
   }
   return out;
+}
+
+void writeMarkTargets(const widgets::CloudView& view, const std::string& path) {
+  nlohmann::json marks = nlohmann::json::array();
+  int clickable = 0;
+  for (const widgets::CloudView::MarkTarget& t : view.markTargets()) {
+    marks.push_back({{"grasp_id", t.grasp_id},
+                     {"row", t.row},
+                     {"x", t.pixel.x()},
+                     {"y", t.pixel.y()},
+                     {"clickable", t.clickable}});
+    clickable += t.clickable;
+  }
+  const QWidget* w = view.renderWidget();
+  const double ratio = w ? w->devicePixelRatioF() : 1.0;
+  // Where the image's top-left pixel is, for tools that click from outside (xdotool): in the
+  // top-level window and on the screen, in logical px (image px / device pixel ratio).
+  const QPoint in_window = w ? w->mapTo(w->window(), QPoint(0, 0)) : QPoint();
+  const QPoint on_screen = w ? w->mapToGlobal(QPoint(0, 0)) : QPoint();
+  const nlohmann::json j = {
+      {"image_width", w ? static_cast<int>(std::lround(w->width() * ratio)) : 0},
+      {"device_pixel_ratio", ratio},
+      {"origin_in_window", {in_window.x(), in_window.y()}},
+      {"origin_on_screen", {on_screen.x(), on_screen.y()}},
+      {"image_height", w ? static_cast<int>(std::lround(w->height() * ratio)) : 0},
+      {"note",
+       "x, y: pixels of --view-screenshot's image (origin top-left); a click there picks "
+       "that grasp when clickable is true"},
+      {"clickable", clickable},
+      {"marks", marks},
+  };
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << j.dump(1) << "\n";
+    if (!out) throw Error("cannot write --markers-out '" + path + "' (folder missing, disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("cannot write --markers-out '" + path + "': " + ec.message());
 }
 
 std::vector<int> toLabels(const std::vector<double>& values) {

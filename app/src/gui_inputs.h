@@ -10,7 +10,19 @@
 
 #include "palpate/core/types.h"
 
+namespace palpate::widgets {
+class CloudView;
+}
+
 namespace palpate::app {
+
+// `palpate gui --markers-out FILE`: writes (replacing the file) JSON with the view's image size
+// and, for every visible pool mark, its grasp id, row, the pixel of --view-screenshot's image
+// where a click picks it, and whether a click there picks it (false: nearer marks cover it
+// everywhere; Tab reaches it); and where that image's top-left pixel is in the window and on the
+// screen (for clicks from outside, e.g. xdotool). Throws palpate::Error when the file cannot be
+// written.
+void writeMarkTargets(const widgets::CloudView& view, const std::string& path);
 
 // A per-point numeric property of a PCD or PLY file ("label", "saliency", ...), in file order,
 // converted from any numeric type. Throws palpate::Error naming the file and the fields present

@@ -9,8 +9,10 @@
 #include <QTimer>
 
 #include "command_registry.h"
+#include "gui_inputs.h"
 #include "gui_main_window.h"
 #include "palpate/core/error.h"
+#include "palpate/widgets/cloud_view.h"
 #include "palpate/widgets/gl_support.h"
 #include "palpate/widgets/offscreen_render.h"
 
@@ -23,6 +25,16 @@ bool platformCanStart(std::string* why) {
   if (!platform.isEmpty() && !platform.startsWith("xcb")) return true;  // offscreen, wayland...
   if (platform.isEmpty() && !qgetenv("WAYLAND_DISPLAY").isEmpty()) return true;
   return widgets::xDisplayAvailable(why);
+}
+
+// --markers-out: a failure to write is said on stderr once per call, never fatal.
+void writeMarkers(const MainWindow& window, const std::string& path) {
+  if (path.empty()) return;
+  try {
+    writeMarkTargets(*window.view(), path);
+  } catch (const Error& e) {
+    std::cerr << "palpate: " << e.what() << "\n";
+  }
 }
 
 }  // namespace
@@ -47,11 +59,18 @@ int runGui(const GuiOptions& options, const char* argv0) {
     window.resize(1280, 800);
     window.show();
   }
+  window.view()->setObjectStyle(widgets::objectStyleFromString(options.object_style));
   window.start();  // loads files; errors are shown in the window, never fatal
-  if (!options.screenshot.empty() || !options.view_screenshot.empty()) {
+  if (!options.screenshot.empty() || !options.view_screenshot.empty() ||
+      !options.markers_out.empty()) {
     auto shoot = [&window, &options] {
       window.saveScreenshots(options.screenshot, options.view_screenshot);
+      writeMarkers(window, options.markers_out);
     };
+    if (!options.markers_out.empty()) {
+      QObject::connect(window.view(), &widgets::CloudView::viewChanged, &window,
+                       [&window, &options] { writeMarkers(window, options.markers_out); });
+    }
     if (window.autoRunning()) {
       // Once the trial's scene is shown (and the subject has the view, in subject mode).
       QObject::connect(&window, &MainWindow::autoRunDone, &window,
@@ -113,6 +132,14 @@ const RegisterCommand kRegister("gui", [](CLI::App& parent) {
   cmd->add_option("--screenshot", o->screenshot, "Save the window to this PNG once shown");
   cmd->add_option("--view-screenshot", o->view_screenshot,
                   "Save the 3D view's frame to this PNG once shown");
+  cmd->add_option("--markers-out", o->markers_out,
+                  "Write JSON of every visible pool mark's grasp id and the pixel of the "
+                  "--view-screenshot image where a click picks it, once shown and after each "
+                  "view change (automated usability tests)");
+  cmd->add_option("--object", o->object_style,
+                  "How the object is drawn: surface (triangles over the capture's depth grid, "
+                  "else splats) | points (supervoxel debugging)")
+      ->check(CLI::IsMember({"surface", "points"}));
   cmd->add_option("--quit-after", o->quit_after_ms,
                   "Quit after this many ms (tests); with --auto-run, counted from when the trial "
                   "is ready");

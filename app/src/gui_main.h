@@ -31,6 +31,10 @@ struct GuiOptions {
   std::string events_out;       // JSON lines of the subject's events, written as they happen
   std::string screenshot;       // grab the window to this PNG once shown
   std::string view_screenshot;  // grab the 3D view's frame to this PNG once shown
+  // JSON of every visible pool mark's grasp id and where a click picks it (in the pixels of
+  // view_screenshot's image), written once the view is shown and again after each view change.
+  std::string markers_out;
+  std::string object_style = "surface";  // surface | points (CloudView::setObjectStyle)
   int quit_after_ms = -1;       // >= 0: close by itself (tests, screenshots)
 
   bool fileMode() const {

@@ -241,7 +241,7 @@ void MainWindow::loadInputs() {
     } else {  // a regions.ply (or any cloud with a per-point label)
       take(from, "label", layers.regions, toLabels);
     }
-    view_->setCloud(loaded.cloud, layers);
+    view_->setCloud(loaded.cloud, layers, loaded.grid);
     view_->setColorLayer(ColorLayer::kRgb);
     // Layers from files stay as given until the operator moves a slider.
     inspector_->setCloud(loaded.cloud, false);

@@ -139,7 +139,7 @@ void MainWindow::showTrialScene(const widgets::TrialScene& scene) {
   try {
     scene_trial_ = scene.trial_id;
     practice_ = false;
-    view_->setCloud(scene.cloud, scene.layers);
+    view_->setCloud(scene.cloud, scene.layers, scene.grid);
     widgets::ColorLayer layer = widgets::ColorLayer::kRgb;
     if (!options_.color_layer.empty()) layer = widgets::colorLayerFromString(options_.color_layer);
     view_->setColorLayer(view_->hasLayer(layer) ? layer : widgets::ColorLayer::kRgb);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -44,6 +45,62 @@ class QuietPcl {
 bool blobHasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   return std::any_of(blob.fields.begin(), blob.fields.end(),
                      [&](const pcl::PCLPointField& f) { return f.name == name; });
+}
+
+const pcl::PCLPointField* blobField(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  for (const auto& f : blob.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+// The grid_row / grid_col fields saveCloud writes (int32, one of each per point); empty without.
+CloudGrid readGrid(const std::string& path, const pcl::PCLPointCloud2& blob) {
+  const pcl::PCLPointField* r = blobField(blob, "grid_row");
+  const pcl::PCLPointField* c = blobField(blob, "grid_col");
+  CloudGrid grid;
+  if (!r && !c) return grid;
+  if (!r || !c || r->datatype != pcl::PCLPointField::INT32 ||
+      c->datatype != pcl::PCLPointField::INT32) {
+    throw Error("cannot read '" + path +
+                "': its grid_row / grid_col fields are incomplete or not int32; save the cloud "
+                "again with palpate (or drop both fields)");
+  }
+  const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
+  grid.row.resize(n);
+  grid.col.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = blob.data.data() + i * blob.point_step;
+    std::memcpy(&grid.row[i], p + r->offset, 4);
+    std::memcpy(&grid.col[i], p + c->offset, 4);
+  }
+  return grid;
+}
+
+// The cloud with the grid's two fields appended, as PCL writes it.
+pcl::PCLPointCloud2 withGrid(const Cloud& cloud, const CloudGrid& grid) {
+  pcl::PCLPointCloud2 points, cells, out;
+  pcl::toPCLPointCloud2(cloud, points);
+  cells.width = points.width;
+  cells.height = points.height;
+  cells.point_step = 8;
+  cells.row_step = cells.point_step * cells.width;
+  cells.is_dense = points.is_dense;
+  for (const char* name : {"grid_row", "grid_col"}) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = cells.fields.empty() ? 0 : 4;
+    f.datatype = pcl::PCLPointField::INT32;
+    f.count = 1;
+    cells.fields.push_back(f);
+  }
+  cells.data.resize(static_cast<std::size_t>(cells.point_step) * grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    std::memcpy(cells.data.data() + 8 * i, &grid.row[i], 4);
+    std::memcpy(cells.data.data() + 8 * i + 4, &grid.col[i], 4);
+  }
+  pcl::concatenateFields(points, cells, out);
+  return out;
 }
 
 void markMissingNormals(Cloud& cloud) {
@@ -194,8 +251,8 @@ Units unitsFromString(const std::string& text) {
 }
 
 std::size_t countFinite(const Cloud& cloud) {
-  return static_cast<std::size_t>(std::count_if(
-      cloud.points.begin(), cloud.points.end(), [](const PointT& p) { return pcl::isFinite(p); }));
+  return static_cast<std::size_t>(std::count_if(cloud.points.begin(), cloud.points.end(),
+                                                [](const PointT& p) { return pcl::isFinite(p); }));
 }
 
 Mesh loadMesh(const std::string& path, const LoadOptions& options) {
@@ -324,6 +381,8 @@ LoadedCloud loadCloud(const std::string& path, const LoadOptions& options) {
     if (!out.has_color) {
       for (auto& p : out.cloud->points) p.r = p.g = p.b = 200;
     }
+    out.grid = readGrid(path, blob);
+    validateGrid(*out.cloud, out.grid, "cannot read '" + path + "'");
     if (blobHasField(blob, "label")) {
       pcl::PointCloud<pcl::Label> labels;
       pcl::fromPCLPointCloud2(blob, labels);
@@ -341,7 +400,7 @@ LoadedCloud loadCloud(const std::string& path, const LoadOptions& options) {
   return out;
 }
 
-void saveCloud(const std::string& path, const Cloud& cloud) {
+void saveCloud(const std::string& path, const Cloud& cloud, const CloudGrid& grid) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
   const fs::path parent = fs::path(path).parent_path();
@@ -350,10 +409,16 @@ void saveCloud(const std::string& path, const Cloud& cloud) {
     throw Error("cannot write '" + path + "': the folder " + parent.string() + " does not exist");
   }
   if (cloud.empty()) throw Error("cannot write '" + path + "': the cloud is empty");
+  validateGrid(cloud, grid, "cannot write '" + path + "'");
+  if (!grid.empty() && ext != ".pcd") {
+    throw Error("cannot write '" + path + "': a cloud with its depth grid is saved as .pcd");
+  }
   QuietPcl quiet;
   int rc = -1;
   try {
-    if (ext == ".pcd") {
+    if (ext == ".pcd" && !grid.empty()) {
+      rc = pcl::PCDWriter().writeBinaryCompressed(path, withGrid(cloud, grid));
+    } else if (ext == ".pcd") {
       rc = pcl::io::savePCDFileBinaryCompressed(path, cloud);
     } else if (ext == ".ply") {
       rc = pcl::io::savePLYFileBinary(path, cloud);

@@ -103,7 +103,9 @@ OperatorScene OperatorWorkflow::scene(std::int64_t trial_id, bool with_layers) c
                 " has no capture or pool yet; run its pipeline first");
   }
   s.step = t.step;
-  s.cloud = loadCloud(store_.verifiedCaptureFile(trial_id, *capture)).cloud;
+  LoadedCloud loaded = loadCloud(store_.verifiedCaptureFile(trial_id, *capture));
+  s.cloud = loaded.cloud;
+  s.grid = std::move(loaded.grid);
   s.pool = store_.pool(*pool_id);
   s.n_a = t.n_a;
   s.algorithm_ids = algorithmSet(trial_id);

@@ -146,7 +146,9 @@ CaptureResult ProtocolEngine::loadCapture(std::int64_t trial_id) {
   PALPATE_CHECK(stored.has_value(), "trial " << trial_id << " has no capture");
   if (stored->cloud_id == cached_cloud_id_ && cached_capture_.cloud) return cached_capture_;
   CaptureResult c;
-  c.cloud = loadCloud(store_.verifiedCaptureFile(trial_id, *stored)).cloud;
+  LoadedCloud loaded = loadCloud(store_.verifiedCaptureFile(trial_id, *stored));
+  c.cloud = loaded.cloud;
+  c.grid = std::move(loaded.grid);
   c.base_from_camera = stored->base_from_camera;
   c.source = stored->source;
   cached_cloud_id_ = stored->cloud_id;
@@ -173,7 +175,7 @@ void ProtocolEngine::doCapture(const TrialRow& t) {
   const std::string tmp =
       (fs::path(store_.dir()) / "clouds" / (".capture-" + std::to_string(::getpid()) + ".pcd"))
           .string();
-  saveCloud(tmp, *c.cloud);
+  saveCloud(tmp, *c.cloud, c.grid);
   store_.commitCapture(t.id, tmp, c.cloud->size(), c.base_from_camera, c.source);
 }
 

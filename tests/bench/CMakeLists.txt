@@ -16,3 +16,10 @@ foreach(_src ${_benches})
     target_link_libraries(${_name} PRIVATE palpate::widgets Qt5::Test)
   endif()
 endforeach()
+
+# Not a benchmark: image measures of the subject view's screenshots (docs/subject_view.md).
+if(PALPATE_BUILD_GUI)
+  add_executable(view_metrics ${CMAKE_CURRENT_SOURCE_DIR}/view_metrics.cpp)
+  target_link_libraries(view_metrics PRIVATE palpate::widgets)
+  palpate_target_defaults(view_metrics)
+endif()

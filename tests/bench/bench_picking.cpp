@@ -9,11 +9,24 @@
 //     glyph layer rebuilt (no frame drawn).
 //   BM_ClickToFrame: the same plus rendering the new frame (needs an X display, e.g. Xvfb;
 //     Mesa's software renderer here, so this measures the CPU rasterizer, not a GPU).
+//   BM_SubjectDrag: the live widget while the subject rotates the object: one iteration is one
+//     drag (press, 12 mouse moves, release, each move waited on until its frame is drawn); the
+//     counters are the median interval between frames over all drags and its frames/s. A 20k-point
+//     object with 500 grasps and 20 picks: /0 an unorganized sphere (splats), /1 an organized
+//     capture (triangles over its grid). Budget: >= 30 frames/s (docs/subject_view.md).
 
+#include <algorithm>
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QTest>
-#include <benchmark/benchmark.h>
 
 #include "palpate/widgets/cloud_view.h"
 #include "palpate/widgets/demo_pool.h"
@@ -42,6 +55,26 @@ CloudPtr sphere(std::size_t n) {
     p.normal_z = (p.z - 0.05f) / 0.05f;
     p.r = p.g = p.b = 180;
     cloud->push_back(p);
+  }
+  return cloud;
+}
+
+// An organized capture of a dome (rows x cols samples over 20 x 20 cm, up to 8 cm high), as a
+// depth camera above it sees it: the view draws it as triangles over its grid.
+CloudPtr organizedDome(int rows, int cols) {
+  auto cloud =
+      std::make_shared<Cloud>(static_cast<std::uint32_t>(cols), static_cast<std::uint32_t>(rows));
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      PointT& p = cloud->at(static_cast<std::size_t>(r) * cols + c);
+      p.x = static_cast<float>(0.2 * c / (cols - 1) - 0.1);
+      p.y = static_cast<float>(0.2 * r / (rows - 1) - 0.1);
+      p.z = static_cast<float>(0.08 * std::exp(-(p.x * p.x + p.y * p.y) / 0.004));
+      p.r = 190;
+      p.g = static_cast<std::uint8_t>(60 + (r * 7 + c * 3) % 120);
+      p.b = 70;
+      p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
+    }
   }
   return cloud;
 }
@@ -80,8 +113,8 @@ void BM_PickSearch(benchmark::State& state) {
   }
   std::size_t k = 0, hits = 0;
   for (auto _ : state) {
-    const PickResult r = picker.pick(view, centres[k++ % centres.size()], {},
-                                     occluded ? &occ : nullptr);
+    const PickResult r =
+        picker.pick(view, centres[k++ % centres.size()], {}, occluded ? &occ : nullptr);
     hits += r.index >= 0;
     benchmark::DoNotOptimize(r);
   }
@@ -191,7 +224,89 @@ void BM_SubjectFrame(benchmark::State& state) {
   }
   state.counters["point_px"] = f.view->scene()->pointSize();
 }
-BENCHMARK(BM_SubjectFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(60)
+BENCHMARK(BM_SubjectFrame)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(60)
+    ->UseRealTime();
+
+// Times of the frames the render window finishes.
+struct FrameClock {
+  std::vector<std::chrono::steady_clock::time_point> ends;
+  vtkNew<vtkCallbackCommand> cb;
+  explicit FrameClock(vtkRenderWindow* w) {
+    cb->SetClientData(this);
+    cb->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+      static_cast<FrameClock*>(self)->ends.push_back(std::chrono::steady_clock::now());
+    });
+    w->AddObserver(vtkCommand::EndEvent, cb);
+  }
+};
+
+void BM_SubjectDrag(benchmark::State& state) {
+  std::string why;
+  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
+    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
+    return;
+  }
+  GraspListModel model;
+  CloudView view(&model);
+  view.resize(1280, 800);
+  view.show();
+  (void)QTest::qWaitForWindowExposed(&view);
+  const CloudPtr cloud = state.range(0) == 0 ? sphere(20000) : organizedDome(142, 142);
+  view.setCloud(cloud);
+  model.setGrasps(syntheticGlyphPool(*cloud, 500, 1).grasps);
+  for (int r = 0; r < 20; ++r) model.setSubjectPicked(r, true);
+  view.setOverlayVisible(Overlay::kAlgorithmPicks, false);  // subject mode
+  view.render();
+  QWidget* w = view.renderWidget();
+  FrameClock clock(view.scene()->renderer()->GetRenderWindow());
+  std::vector<double> intervals;
+  const QPointF centre(640, 400);
+  int drag = 0;
+  for (auto _ : state) {
+    const double dir = (drag++ % 2) ? -1.0 : 1.0;  // back and forth
+    QMouseEvent press(QEvent::MouseButtonPress, centre, Qt::LeftButton, Qt::LeftButton, {});
+    QApplication::sendEvent(w, &press);
+    QApplication::processEvents();
+    for (int k = 1; k <= 12; ++k) {
+      const std::size_t before = clock.ends.size();
+      const QPointF at = centre + QPointF(dir * 15.0 * k, 4.0 * k);
+      QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::LeftButton, {});
+      QApplication::sendEvent(w, &move);
+      QElapsedTimer waited;
+      waited.start();
+      while (clock.ends.size() == before && waited.elapsed() < 500) {
+        QApplication::processEvents(QEventLoop::AllEvents, 5);
+      }
+      if (k > 1 && clock.ends.size() > before && before > 0) {
+        intervals.push_back(
+            std::chrono::duration<double, std::milli>(clock.ends.back() - clock.ends[before - 1])
+                .count());
+      }
+    }
+    QMouseEvent release(QEvent::MouseButtonRelease, centre, Qt::LeftButton, Qt::NoButton, {});
+    QApplication::sendEvent(w, &release);
+    QApplication::processEvents();
+  }
+  if (intervals.empty()) {
+    state.SkipWithError("no frame was drawn while dragging");
+    return;
+  }
+  std::nth_element(intervals.begin(), intervals.begin() + intervals.size() / 2, intervals.end());
+  const double median = intervals[intervals.size() / 2];
+  state.counters["median_frame_ms"] = median;
+  state.counters["fps"] = 1000.0 / median;
+  state.counters["frames"] = static_cast<double>(intervals.size());
+  state.counters["triangles"] = static_cast<double>(view.scene()->surfaceTriangles());
+}
+BENCHMARK(BM_SubjectDrag)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20)
     ->UseRealTime();
 
 }  // namespace

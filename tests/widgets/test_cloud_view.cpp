@@ -216,23 +216,39 @@ TEST(CloudView, TabCyclesTheMarkersUnderTheCursorAndSpacePicksTheHighlightedOne)
   }
   ASSERT_GE(best.size(), 3u) << "no cluster of 3 markers in this view";
   QSignalSpy clicked(s.view.get(), &CloudView::glyphClicked);
+  QSignalSpy cycled(s.view.get(), &CloudView::cycleChanged);
   moveTo(w, spot);
+  const int m = static_cast<int>(best.size());
   EXPECT_EQ(s.model.hoveredRow(), best[0].index);
+  EXPECT_EQ(s.view->cycleText(), QString("1 of %1").arg(m));
+  ASSERT_GE(cycled.count(), 1);
+  EXPECT_EQ(cycled.last().at(2).toString(), QString("1 of %1").arg(m));
   w->setFocus();
-  for (std::size_t k = 1; k <= best.size(); ++k) {
+  for (int k = 1; k < m; ++k) {
     QTest::keyClick(w, Qt::Key_Tab);
-    EXPECT_EQ(s.model.hoveredRow(), best[k % best.size()].index) << "Tab " << k;
+    EXPECT_EQ(s.model.hoveredRow(), best[static_cast<std::size_t>(k)].index) << "Tab " << k;
+    EXPECT_EQ(s.view->cycleText(), QString("%1 of %2").arg(k + 1).arg(m));
   }
-  QTest::keyClick(w, Qt::Key_Tab, Qt::ShiftModifier);
+  // At the last mark Tab stays there (no silent wrap to the first), and so does Shift+Tab at the
+  // first.
+  QTest::keyClick(w, Qt::Key_Tab);
   EXPECT_EQ(s.model.hoveredRow(), best.back().index);
+  EXPECT_EQ(s.view->cycleText(), QString("%1 of %1").arg(m));
+  QTest::keyClick(w, Qt::Key_Tab, Qt::ShiftModifier);
+  const int second_last = best[static_cast<std::size_t>(m - 2)].index;
+  EXPECT_EQ(s.model.hoveredRow(), second_last);
   QTest::keyClick(w, Qt::Key_Space);
   ASSERT_EQ(clicked.count(), 1);
-  EXPECT_EQ(clicked.at(0).at(0).toInt(), best.back().index);
+  EXPECT_EQ(clicked.at(0).at(0).toInt(), second_last);
   // A click at the same spot also takes the highlighted marker, not the nearest.
   clickAt(w, spot);
   ASSERT_EQ(clicked.count(), 2);
-  EXPECT_EQ(clicked.at(1).at(0).toInt(), best.back().index);
+  EXPECT_EQ(clicked.at(1).at(0).toInt(), second_last);
+  for (int k = 0; k < m + 2; ++k) QTest::keyClick(w, Qt::Key_Tab, Qt::ShiftModifier);
+  EXPECT_EQ(s.model.hoveredRow(), best[0].index);
+  EXPECT_EQ(s.view->cycleText(), QString("1 of %1").arg(m));
   // Moving the mouse ends the cycle: the nearest again.
+  QTest::keyClick(w, Qt::Key_Tab);
   moveTo(w, spot + QPointF(0.25, 0));
   moveTo(w, spot);
   clickAt(w, spot);
@@ -287,16 +303,16 @@ TEST(CloudView, HoverRebuildsOnlyTheHighlight) {
   const auto clear = clearAnchors(*s.view);
   ASSERT_GE(clear.size(), 10u);
   const int markers = s.view->scene()->markerRebuilds();
-  const int outlines = s.view->scene()->outlineRebuilds();
+  const int picks = s.view->scene()->pickMarkRebuilds();
   for (std::size_t k = 0; k < 10; ++k) {
     moveTo(s.view->renderWidget(), QPointF(clear[k].second.x(), clear[k].second.y()));
     EXPECT_EQ(s.model.hoveredRow(), clear[k].first);
   }
   EXPECT_EQ(s.view->scene()->markerRebuilds(), markers);
-  EXPECT_EQ(s.view->scene()->outlineRebuilds(), outlines);
-  s.model.setSubjectPicked(clear[0].first, true);  // a pick rebuilds the outlines, not the markers
+  EXPECT_EQ(s.view->scene()->pickMarkRebuilds(), picks);
+  s.model.setSubjectPicked(clear[0].first, true);  // a pick rebuilds the pick marks only
   EXPECT_EQ(s.view->scene()->markerRebuilds(), markers);
-  EXPECT_EQ(s.view->scene()->outlineRebuilds(), outlines + 1);
+  EXPECT_EQ(s.view->scene()->pickMarkRebuilds(), picks + 1);
 }
 
 TEST(CloudView, IntegerPixelClicksPickTheMarkerWhereItIsClear) {
@@ -352,7 +368,7 @@ TEST(CloudView, PicksAreGreenAlgorithmBlueAndHiddenInSubjectMode) {
   PALPATE_REQUIRE_DISPLAY();
   ShownView s(30);
   const QRgb green = qRgb(26, 217, 51), blue = qRgb(38, 89, 255);
-  const auto clear = clearAnchors(*s.view);  // grasps in front, so their outlines show
+  const auto clear = clearAnchors(*s.view);  // grasps in front, so their marks show
   ASSERT_GE(clear.size(), 2u);
   s.model.setSubjectPicked(clear[0].first, true);
   s.model.setAlgorithmPickIds({s.model.grasps()[clear[1].first].id});

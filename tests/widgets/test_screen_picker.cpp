@@ -1,6 +1,7 @@
 // Screen-space nearest-glyph picking, without any GL: known projections and constructed glyphs.
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -24,10 +25,12 @@ ViewProjection orthoView() {
   return v;
 }
 
-// A marker at (x, y, z): contacts 0.1 apart along x (10 px), the stem 0.1 along +y (5 px up).
+// A mark at (x, y, z): contact dots 0.1 apart along x (10 px), the stem 0.1 along +y (5 px up)
+// from the handle.
 GlyphShape marker(double x, double y, double z = 0.0) {
   GlyphShape g;
   g.handle = Eigen::Vector3d(x, y, z);
+  g.stem_base = g.handle;
   g.contacts[0] = g.handle - Eigen::Vector3d(0.05, 0, 0);
   g.contacts[1] = g.handle + Eigen::Vector3d(0.05, 0, 0);
   g.stem_end = g.handle + Eigen::Vector3d(0, 0.1, 0);
@@ -82,14 +85,14 @@ TEST(ScreenPicker, NearestMarkerWinsAndFarClicksPickNothing) {
   const ViewProjection v = orthoView();
   EXPECT_EQ(picker.pick(v, {100, 50}).index, 0);
   EXPECT_EQ(picker.pick(v, {121, 50}).index, 1);
-  EXPECT_EQ(picker.pick(v, {104, 50}).index, 0);  // on 0's contact line, 11 px from 1's
-  EXPECT_NEAR(picker.pick(v, {104, 50}).distance_px, 0.0, 1e-9);
+  EXPECT_EQ(picker.pick(v, {105, 50}).index, 0);  // on 0's right contact dot, 10 px from 1's
+  EXPECT_NEAR(picker.pick(v, {105, 50}).distance_px, 0.0, 1e-9);
   EXPECT_EQ(picker.pick(v, {100, 46}).index, 0);  // on 0's stem (5 px up)
   EXPECT_EQ(picker.pick(v, {50, 25}).index, 2);
   EXPECT_EQ(picker.pick(v, {180, 90}).index, -1);  // > 8 px from every marker
   PickParams tight;
   tight.radius_px = 3;
-  EXPECT_EQ(picker.pick(v, {100, 55}, tight).index, -1);  // 5 px below the contact line
+  EXPECT_EQ(picker.pick(v, {100, 55}, tight).index, -1);  // 5 px below the stem's base
   EXPECT_EQ(picker.pick(v, {100, 55}).index, 0);
 }
 
@@ -97,16 +100,17 @@ TEST(ScreenPicker, CandidatesAreEveryMarkerInReachNearestFirst) {
   ScreenPicker picker;
   // Three markers 2 px apart in y around one spot, a fourth far away.
   picker.setGlyphs({marker(0, 0.04), marker(0, 0), marker(0, -0.04), marker(0.8, 0.8)});
-  // Contact lines at y = 48, 50 and 52 px (x 95-105); stems at x = 100. The click is 1 px from
-  // the first two lines (a tie at the same depth: the lower index first) and 3 px from the third.
+  // Right contact dots at (105, 48), (105, 50) and (105, 52) px; stems at x = 100. The click is
+  // sqrt(2) px from the first two dots (a tie at the same depth: the lower index first) and
+  // sqrt(10) px from the third.
   const auto c = picker.candidates(orthoView(), {104, 49});
   ASSERT_EQ(c.size(), 3u);
   EXPECT_EQ(c[0].index, 0);
   EXPECT_EQ(c[1].index, 1);
   EXPECT_EQ(c[2].index, 2);
-  EXPECT_NEAR(c[0].distance_px, 1.0, 1e-9);
-  EXPECT_NEAR(c[1].distance_px, 1.0, 1e-9);
-  EXPECT_NEAR(c[2].distance_px, 3.0, 1e-9);
+  EXPECT_NEAR(c[0].distance_px, std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(c[1].distance_px, std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(c[2].distance_px, std::sqrt(10.0), 1e-9);
 }
 
 TEST(ScreenPicker, TiesGoToTheNearerMarker) {
@@ -118,7 +122,7 @@ TEST(ScreenPicker, TiesGoToTheNearerMarker) {
 TEST(ScreenPicker, AMarkerBehindTheObjectIsNeverPickedThroughIt) {
   const ViewProjection v = orthoView();
   // A wall at z = 0 over x in [-0.3, 0.3] (px 70-130); one marker behind it at the click, one in
-  // front of it 6 px above (its contact line at y = 44 px, its stem going up from there).
+  // front of it 6 px above (its stem's base at (100, 44) px, the stem going up from there).
   const Cloud object = wall(-0.3, 0.3);
   const DepthOccluder occ(object, v, 2.0, 0.01);
   EXPECT_FALSE(occ.visible({0, 0, 0.5}));
@@ -141,17 +145,22 @@ TEST(ScreenPicker, AMarkerBehindTheObjectIsNeverPickedThroughIt) {
   EXPECT_EQ(picker.pick(v, {120, 50}, {}, &occ).index, -1);  // its hidden part only
 }
 
-TEST(ScreenPicker, OnlyOutlinedGlyphsArePickedByTheirOutline) {
+// Only the mark is a click target: not the gripper outline, not the space between the dots.
+TEST(ScreenPicker, OutlinesAndTheSpaceBetweenTheDotsAreNoTarget) {
   GlyphShape a = marker(0.5, 0.5);
   a.segments = {{-0.5, 0.0, 0.0}, {0.5, 0.0, 0.0}};  // an outline through (100, 50)
   ScreenPicker picker;
   picker.setGlyphs({a});
   const ViewProjection v = orthoView();
   EXPECT_EQ(picker.pick(v, {80, 50}).index, -1);
-  picker.setOutlined({1});
-  EXPECT_EQ(picker.pick(v, {80, 50}).index, 0);
-  picker.setOutlined({});
-  EXPECT_EQ(picker.pick(v, {80, 50}).index, -1);
+  EXPECT_EQ(picker.pick(v, {150, 25}).index, 0);  // its stem's base
+  GlyphShape wide = marker(0, 0);
+  wide.contacts[0] = Eigen::Vector3d(-0.4, 0, 0);  // dots at 60 and 140 px
+  wide.contacts[1] = Eigen::Vector3d(0.4, 0, 0);
+  picker.setGlyphs({wide});
+  EXPECT_EQ(picker.pick(v, {80, 50}).index, -1);     // 20 px from a dot and from the stem
+  EXPECT_EQ(picker.pick(v, {62, 50}).index, 0);      // beside the left dot
+  EXPECT_EQ(picker.visiblePoints(0, v).size(), 9u);  // 7 stem samples, 2 dots
 }
 
 TEST(ScreenPicker, AnchorClicksPickEachOf500DenseMarkers) {
@@ -207,7 +216,39 @@ TEST(GripperGlyph, FingersSitAtTheOpeningAndTheTipsAheadOfTheOrigin) {
   EXPECT_TRUE(s.contacts[0].isApprox(Eigen::Vector3d(0.08, 0.2, 0.3)));
   EXPECT_TRUE(s.contacts[1].isApprox(Eigen::Vector3d(0.12, 0.2, 0.3)));
   EXPECT_TRUE(s.stem_end.isApprox(Eigen::Vector3d(0.1, 0.2, 0.3 + o.marker_stem)));
+  EXPECT_TRUE(s.stem_base.isApprox(s.handle));
   EXPECT_TRUE(s.approach.isApprox(-Eigen::Vector3d::UnitZ()));
+}
+
+// A 4 cm cube of points around a top grasp (approach -z, closing x, 4 cm open): the dots go to
+// the outermost points along the closing axis, 1.5 mm outside them; the stem starts on the top
+// face, where the approach axis enters the object, and rises 15 mm.
+TEST(GripperGlyph, SnapPutsTheDotsOnThePadSidesAndTheStemOnTheFaceTheHandComesOver) {
+  Cloud cube;
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) {
+      for (int k = -10; k <= 10; ++k) {
+        if (std::max({std::abs(i), std::abs(j), std::abs(k)}) != 10) continue;  // the faces
+        PointT p;
+        p.x = 0.002f * i;
+        p.y = 0.002f * j;
+        p.z = 0.002f * k;
+        cube.push_back(p);
+      }
+    }
+  }
+  Grasp g;
+  g.width = 0.04;
+  g.frame = graspFrame({0, 0, 0}, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
+  const GripperOutline o;
+  GlyphShape s = gripperGlyph(g, o);
+  std::vector<int> all(cube.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  snapContacts(s, g, cube, all, o);
+  EXPECT_NEAR(s.contacts[0].x(), -0.0215, 1e-6);
+  EXPECT_NEAR(s.contacts[1].x(), 0.0215, 1e-6);
+  EXPECT_TRUE(s.stem_base.isApprox(Eigen::Vector3d(0, 0, 0.02), 1e-6));
+  EXPECT_TRUE(s.stem_end.isApprox(Eigen::Vector3d(0, 0, 0.02 + o.marker_stem), 1e-6));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "palpate/widgets/cloud_view.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -103,10 +104,11 @@ QString CloudView::unavailableReason() const { return unavailable_reason_; }
 int CloudView::frameSamples() const { return vtk_ ? vtk_->window->GetMultiSamples() : 0; }
 QWidget* CloudView::renderWidget() const { return vtk_ ? vtk_->widget : nullptr; }
 
-void CloudView::setCloud(CloudConstPtr cloud, const PointLayers& layers) {
+void CloudView::setCloud(CloudConstPtr cloud, const PointLayers& layers, const CloudGrid& grid) {
   if (!scene_) return;
   cloud_ = cloud;
-  scene_->setCloud(std::move(cloud), layers);
+  grid_ = grid;
+  scene_->setCloud(std::move(cloud), layers, grid);
   picker_.setGlyphs(scene_->glyphShapes());  // contacts snapped to the new cloud
   syncStates();
   scene_->setStandardView(StandardView::kIsometric);
@@ -118,7 +120,7 @@ void CloudView::setLayers(const PointLayers& layers) {
   if (!scene_ || !cloud_) return;
   const CameraPose camera = scene_->cameraPose();
   const ColorLayer layer = scene_->colorLayer();
-  scene_->setCloud(cloud_, layers);
+  scene_->setCloud(cloud_, layers, grid_);
   scene_->setCameraPose(camera);
   if (scene_->hasLayer(layer)) scene_->setColorLayer(layer);
   render();
@@ -134,6 +136,15 @@ void CloudView::setColorLayer(ColorLayer layer) {
   scene_->setColorLayer(layer);
   render();
 }
+void CloudView::setObjectStyle(ObjectStyle style) {
+  if (!scene_) return;
+  scene_->setObjectStyle(style);
+  render();
+}
+ObjectStyle CloudView::objectStyle() const {
+  return scene_ ? scene_->objectStyle() : ObjectStyle::kSurface;
+}
+
 ColorLayer CloudView::colorLayer() const {
   return scene_ ? scene_->colorLayer() : ColorLayer::kRgb;
 }
@@ -230,28 +241,82 @@ PickResult CloudView::pickAt(const QPointF& pos) const {
   return c.empty() ? PickResult{} : c.front();
 }
 
+void CloudView::setHovered(int row) {
+  if (!model_ || row == model_->hoveredRow()) return;
+  model_->setHoveredRow(row);
+  emit hoveredChanged(model_->hoveredRow());
+}
+
+QString CloudView::cycleText() const {
+  if (cycle_.size() < 2) return {};
+  return QString("%1 of %2").arg(cycle_pos_ + 1).arg(cycle_.size());
+}
+
+void CloudView::noteCycle() {
+  emit cycleChanged(cycle_.empty() ? 0 : cycle_pos_ + 1, static_cast<int>(cycle_.size()),
+                    cycleText());
+}
+
 void CloudView::hoverAt(const QPointF& pos) {
   cursor_ = pos;
+  const std::size_t before = cycle_.size();
   cycle_ = candidatesAt(pos);
   cycle_pos_ = 0;
   cycled_ = false;
-  const int row = cycle_.empty() ? -1 : cycle_.front().index;
-  if (row != model_->hoveredRow()) {
-    model_->setHoveredRow(row);
-    emit hoveredChanged(row);
-  }
+  setHovered(cycle_.empty() ? -1 : cycle_.front().index);
+  if (cycle_.size() >= 2 || before >= 2) noteCycle();
 }
 
 void CloudView::cycle(int step) {
   if (cycle_.empty()) return;
   const int n = static_cast<int>(cycle_.size());
-  cycle_pos_ = ((cycle_pos_ + step) % n + n) % n;
+  // Stops at the first and the last (no wrap: Tab + Space never lands on a surprise).
+  const int next = std::clamp(cycle_pos_ + step, 0, n - 1);
   cycled_ = true;
-  const int row = cycle_[static_cast<std::size_t>(cycle_pos_)].index;
-  if (row != model_->hoveredRow()) {
-    model_->setHoveredRow(row);
-    emit hoveredChanged(row);
+  cycle_pos_ = next;
+  setHovered(cycle_[static_cast<std::size_t>(cycle_pos_)].index);
+  noteCycle();
+}
+
+void CloudView::setHighlightedGrasp(int grasp_id) {
+  if (!model_) return;
+  cycle_.clear();
+  cycle_pos_ = 0;
+  cycled_ = false;
+  setHovered(grasp_id < 0 ? -1 : model_->rowOfId(grasp_id));
+  noteCycle();
+}
+
+std::vector<CloudView::MarkTarget> CloudView::markTargets() const {
+  std::vector<MarkTarget> out;
+  if (!scene_ || !model_ || !scene_->overlayVisible(Overlay::kPool)) return out;
+  const QWidget* w = vtk_->widget;
+  const ViewProjection view = projection();
+  const DepthOccluder* occ = occluder();
+  const int* size = vtk_->window->GetSize();
+  const double sx = size[0] > 0 ? static_cast<double>(size[0]) / std::max(1, w->width()) : 1.0;
+  const double sy = size[1] > 0 ? static_cast<double>(size[1]) / std::max(1, w->height()) : 1.0;
+  for (std::size_t i = 0; i < picker_.glyphs().size(); ++i) {
+    MarkTarget t;
+    t.row = static_cast<int>(i);
+    t.grasp_id = model_->grasps()[i].id;
+    bool seen = false;
+    // The first of the mark's visible points (stem from its outer end, then the dots) where a
+    // click at that whole pixel takes this grasp.
+    for (const Eigen::Vector2d& p : picker_.visiblePoints(i, view, occ)) {
+      const QPointF px(std::round(p.x()), std::round(p.y()));
+      if (px.x() < 0 || px.y() < 0 || px.x() >= w->width() || px.y() >= w->height()) continue;
+      if (!seen) t.pixel = QPointF(px.x() * sx, px.y() * sy);
+      seen = true;
+      if (pickAt(px).index == static_cast<int>(i)) {
+        t.pixel = QPointF(px.x() * sx, px.y() * sy);
+        t.clickable = true;
+        break;
+      }
+    }
+    if (seen) out.push_back(t);
   }
+  return out;
 }
 
 void CloudView::render() {
@@ -297,9 +362,7 @@ void CloudView::syncStates() {
   if (!scene_ || !model_) return;
   const int n = model_->rowCount();
   std::vector<std::uint8_t> states(static_cast<std::size_t>(n), kGlyphPool);
-  std::vector<char> outlined(static_cast<std::size_t>(n), 0);
   for (int r = 0; r < n; ++r) {
-    outlined[static_cast<std::size_t>(r)] = model_->subjectPicked(r);
     std::uint8_t s = kGlyphPool;
     if (model_->subjectPicked(r)) s |= kGlyphSubject;
     if (model_->algorithmPicked(r)) s |= kGlyphAlgorithm;
@@ -307,7 +370,7 @@ void CloudView::syncStates() {
     states[static_cast<std::size_t>(r)] = s;
   }
   scene_->setGlyphStates(states);
-  picker_.setOutlined(std::move(outlined));  // a picked grasp's outline is drawn: clickable
+  scene_->setPickOrder(model_->subjectPickRows());
   render();
 }
 
@@ -374,12 +437,13 @@ bool CloudView::eventFilter(QObject* watched, QEvent* event) {
       break;
     }
     case QEvent::Leave:
+      if (cycle_.size() >= 2) {
+        cycle_.clear();
+        noteCycle();
+      }
       cycle_.clear();
       cycled_ = false;
-      if (model_ && model_->hoveredRow() >= 0) {
-        model_->setHoveredRow(-1);
-        emit hoveredChanged(-1);
-      }
+      setHovered(-1);
       break;
     default:
       break;

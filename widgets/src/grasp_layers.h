@@ -1,9 +1,10 @@
 #pragma once
 
-// The grasp layers of a CloudScene (docs/subject_view.md): the pool's light markers as one merged
-// poly-data with a colour per point (state and dimming are recolourings, never rebuilds), the
-// full outlines of the subject's and the algorithm's picks (rebuilt when the picks change) and
-// the hovered grasp's outline (the only thing rebuilt on hover).
+// The grasp layers of a CloudScene (docs/subject_view.md "The grasps"): the pool's light marks as
+// one merged poly-data with a colour per point (state and dimming are recolourings, never
+// rebuilds); the compact marks of the subject's picks (numbered in pick order) and of the
+// algorithm's (rebuilt when the picks change); and the hovered grasp's full outline (the only
+// thing rebuilt on hover), in one colour for an unpicked grasp and another for a picked one.
 
 #include <cstdint>
 #include <memory>
@@ -28,20 +29,26 @@ class GraspLayers {
   GraspLayers(const GraspLayers&) = delete;
   GraspLayers& operator=(const GraspLayers&) = delete;
 
-  // Replaces the glyphs; every state kGlyphPool, nothing dimmed.
+  // Replaces the glyphs; every state kGlyphPool, nothing dimmed, no pick order.
   void setGlyphs(const std::vector<GlyphShape>& glyphs);
   // One GlyphStateBits value per glyph (size checked by the caller).
   void setStates(const std::vector<std::uint8_t>& states);
+  // Rows of the subject's picks in pick order (rows checked by the caller): their numbers.
+  void setPickOrder(const std::vector<int>& rows);
   // One flag per glyph: drawn faded (its contacts face away from the camera).
   void setDimmed(const std::vector<char>& dimmed);
+  // One flag per glyph: its number (if it has one) is shown (its stem's end is in sight).
+  void setLabelAnchorsVisible(const std::vector<char>& visible);
   void setVisibility(bool pool, bool subject, bool algorithm);
   void setPoolOpacity(double opacity);
   double poolOpacity() const;
   void setBackground(const double rgb[3]);
+  // The numbers drawn now (tests): text and glyph row of each visible label.
+  std::vector<std::pair<int, int>> shownLabels() const;
 
   // Counters for tests and benchmarks: how often each layer's geometry was rebuilt.
   struct Rebuilds {
-    int markers = 0, outlines = 0, hover = 0, recolours = 0;
+    int markers = 0, picks = 0, hover = 0, recolours = 0;
   };
   Rebuilds rebuilds() const;
 

@@ -42,6 +42,8 @@ RenderedImage renderOffscreen(const SceneContent& content, const RenderOptions& 
   window->AddRenderer(renderer);  // before framing: the camera is fitted to the window's aspect
   window->SetMultiSamples(0);     // the read-back must be the frame itself
   CloudScene scene(renderer);
+  scene.setObjectStyle(o.style);
+  scene.setSurfaceShading(o.surface_shading);
   scene.setContent(content);
   scene.setColorLayer(o.layer);
   scene.setPointSize(o.point_size);

@@ -29,6 +29,16 @@ ColorLayer colorLayerFromString(const std::string& text) {
               "'; use one of rgb, regions, supervoxels, saliency");
 }
 
+const char* toString(ObjectStyle style) {
+  return style == ObjectStyle::kPoints ? "points" : "surface";
+}
+
+ObjectStyle objectStyleFromString(const std::string& text) {
+  if (text == "surface") return ObjectStyle::kSurface;
+  if (text == "points") return ObjectStyle::kPoints;
+  throw Error("unknown object style '" + text + "'; use surface or points");
+}
+
 bool PointLayers::has(ColorLayer layer) const {
   switch (layer) {
     case ColorLayer::kRgb:

@@ -20,6 +20,7 @@ GlyphShape gripperGlyph(const Grasp& grasp, const GripperOutline& o) {
   g.contacts[0] = at(0.0, -half);
   g.contacts[1] = at(0.0, half);
   g.approach = f.linear().col(0).normalized();
+  g.stem_base = g.handle;
   g.stem_end = at(-o.marker_stem, 0.0);
   const Eigen::Vector3d pts[][2] = {
       // Each finger as a thin rectangle: inner face (pad side) and outer face, joined at the tip.
@@ -44,21 +45,30 @@ void snapContacts(GlyphShape& glyph, const Grasp& grasp, const Cloud& cloud,
                   const std::vector<int>& near, const GripperOutline& o) {
   const Eigen::Isometry3d inv = grasp.frame.inverse();
   const double hx = 0.5 * o.pad_length, hz = 0.5 * o.pad_width, hy = 0.5 * grasp.width + 0.005;
-  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+  constexpr double kAxisReach = 0.004;     // m: points this close to the approach axis are on it
+  constexpr double kContactLift = 0.0015;  // m
+  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin, xmin = ymin;
   for (int i : near) {
     const PointT& p = cloud[static_cast<std::size_t>(i)];
     const Eigen::Vector3d w(p.x, p.y, p.z);
     const Eigen::Vector3d q = inv * w;
+    if (q.y() * q.y() + q.z() * q.z() <= kAxisReach * kAxisReach && q.x() < xmin) {
+      xmin = q.x();
+      glyph.stem_base = grasp.frame * Eigen::Vector3d(q.x(), 0.0, 0.0);
+    }
     if (!(std::abs(q.x()) <= hx && std::abs(q.z()) <= hz && std::abs(q.y()) <= hy)) continue;
+    // Each dot sits kContactLift outside the surface, towards its pad, so a surface drawn
+    // through the point does not hide half of it.
     if (q.y() < ymin) {
       ymin = q.y();
-      glyph.contacts[0] = w;
+      glyph.contacts[0] = w - kContactLift * grasp.closing();
     }
     if (q.y() > ymax) {
       ymax = q.y();
-      glyph.contacts[1] = w;
+      glyph.contacts[1] = w + kContactLift * grasp.closing();
     }
   }
+  glyph.stem_end = glyph.stem_base - o.marker_stem * glyph.approach;
 }
 
 bool ViewProjection::project(const Eigen::Vector3d& world, Eigen::Vector2d& pixel,
@@ -152,18 +162,12 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (a + t * ab - p).norm();
 }
 
-// Samples per marker piece: the contact line is the longest (up to the 50 mm opening), the stem
-// 15 mm; at the subject view's scale (~3-5 px per mm) a sample every few px.
-constexpr int kContactSamples = 12;
+// Samples of the stem (15 mm; at the subject view's scale, ~3-5 px per mm, one every few px).
 constexpr int kStemSamples = 6;
-constexpr int kOutlineSamples = 6;
 
 }  // namespace
 
-void ScreenPicker::setGlyphs(std::vector<GlyphShape> glyphs) {
-  glyphs_ = std::move(glyphs);
-  outlined_.clear();
-}
+void ScreenPicker::setGlyphs(std::vector<GlyphShape> glyphs) { glyphs_ = std::move(glyphs); }
 
 void ScreenPicker::sampleGlyph(std::size_t i, const ViewProjection& view,
                                const DepthOccluder* occluder,
@@ -174,7 +178,8 @@ void ScreenPicker::sampleGlyph(std::size_t i, const ViewProjection& view,
     std::vector<Sample> run;
     run.reserve(static_cast<std::size_t>(n) + 1);
     for (int k = 0; k <= n; ++k) {
-      const Eigen::Vector3d w = a + (b - a) * (static_cast<double>(k) / n);
+      const Eigen::Vector3d w =
+          n > 0 ? Eigen::Vector3d(a + (b - a) * (static_cast<double>(k) / n)) : a;
       Sample s;
       if (view.project(w, s.px, s.depth)) {
         s.visible = !occluder || occluder->visibleAt(s.px, view.eyeDepth(w));
@@ -183,14 +188,11 @@ void ScreenPicker::sampleGlyph(std::size_t i, const ViewProjection& view,
     }
     runs.push_back(std::move(run));
   };
-  // The stem first, from its outer end: visibleAnchors takes the first visible sample.
-  piece(g.stem_end, g.handle, kStemSamples);
-  piece(g.contacts[0], g.contacts[1], kContactSamples);
-  if (i < outlined_.size() && outlined_[i] && outlined_.size() == glyphs_.size()) {
-    for (std::size_t s = 0; s + 1 < g.segments.size(); s += 2) {
-      piece(g.segments[s], g.segments[s + 1], kOutlineSamples);
-    }
-  }
+  // The stem first, from its outer end: visibleAnchors takes the first visible sample. Each
+  // contact dot is a piece of one sample.
+  piece(g.stem_end, g.stem_base, kStemSamples);
+  piece(g.contacts[0], g.contacts[0], 0);
+  piece(g.contacts[1], g.contacts[1], 0);
 }
 
 std::vector<PickResult> ScreenPicker::candidates(const ViewProjection& view,
@@ -251,6 +253,23 @@ std::vector<Eigen::Vector2d> ScreenPicker::visibleAnchors(const ViewProjection& 
         out[i] = it->px;
         break;
       }
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> ScreenPicker::visiblePoints(std::size_t i, const ViewProjection& view,
+                                                         const DepthOccluder* occluder) const {
+  if (i >= glyphs_.size()) {
+    throw Error("mark " + std::to_string(i) + " is not one of the " +
+                std::to_string(glyphs_.size()) + " glyphs");
+  }
+  std::vector<std::vector<Sample>> runs;
+  sampleGlyph(i, view, occluder, runs);
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& run : runs) {
+    for (const Sample& s : run) {
+      if (s.visible) out.push_back(s.px);
     }
   }
   return out;

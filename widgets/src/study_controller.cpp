@@ -180,6 +180,7 @@ TrialScene StudyController::sceneOf(std::int64_t trial_id) {
   TrialScene s;
   s.trial_id = o.trial_id;
   s.cloud = std::move(o.cloud);
+  s.grid = std::move(o.grid);
   s.pool = std::move(o.pool);
   s.algorithm_ids = std::move(o.algorithm_ids);
   s.n_a = o.n_a;

@@ -1,5 +1,6 @@
 #include "surface_shading.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <vtkActor.h>
@@ -20,34 +21,43 @@ constexpr double kAmbient = 0.45;
 constexpr double kDiffuse = 0.6;
 }  // namespace
 
+std::vector<Eigen::Vector3f> pointNormals(const Cloud& cloud) {
+  std::size_t own = 0;
+  for (const PointT& p : cloud) {
+    const Eigen::Vector3f n(p.normal_x, p.normal_y, p.normal_z);
+    own += n.allFinite() && n.squaredNorm() > 0.25f;
+  }
+  NormalParams params;
+  params.k = 16;
+  params.use_cloud_normals = own >= cloud.size() * 9 / 10;
+  std::vector<Eigen::Vector3f> out(cloud.size(), Eigen::Vector3f::Zero());
+  try {
+    const Normals est = computeNormals(cloud, params);
+    if (est.normal.size() != cloud.size()) return out;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (est.normal[i].allFinite()) out[i] = est.normal[i];
+    }
+  } catch (const Error&) {
+    // too few or collinear points: no normals (lit by the ambient part only)
+  }
+  return out;
+}
+
 void SurfaceShading::setCloud(const Cloud& cloud, vtkPolyData* poly, vtkActor* actor) {
   normals_ = nullptr;
   points_.clear();
   if (enabled_) {
-    std::size_t own = 0;
-    for (const PointT& p : cloud) {
-      const Eigen::Vector3f n(p.normal_x, p.normal_y, p.normal_z);
-      own += n.allFinite() && n.squaredNorm() > 0.25f;
-    }
-    Normals est;
-    NormalParams params;
-    params.k = 16;
-    params.use_cloud_normals = own >= cloud.size() * 9 / 10;
-    try {
-      est = computeNormals(cloud, params);
-    } catch (const Error&) {
-      est.normal.clear();  // too few or collinear points: unshaded
-    }
-    if (est.normal.size() == cloud.size()) {
+    const std::vector<Eigen::Vector3f> est = pointNormals(cloud);
+    const bool any = std::any_of(est.begin(), est.end(),
+                                 [](const Eigen::Vector3f& n) { return n.squaredNorm() > 0.0f; });
+    if (any) {
       normals_ = vtkSmartPointer<vtkFloatArray>::New();
       normals_->SetName("normals");
       normals_->SetNumberOfComponents(3);
       normals_->SetNumberOfTuples(static_cast<vtkIdType>(cloud.size()));
       points_.reserve(cloud.size());
       for (std::size_t i = 0; i < cloud.size(); ++i) {
-        Eigen::Vector3f n = est.normal[i];
-        if (!n.allFinite()) n = Eigen::Vector3f::Zero();  // lit by the ambient part only
-        normals_->SetTypedTuple(static_cast<vtkIdType>(i), n.data());
+        normals_->SetTypedTuple(static_cast<vtkIdType>(i), est[i].data());
         points_.emplace_back(cloud[i].x, cloud[i].y, cloud[i].z);
       }
     }
@@ -55,10 +65,14 @@ void SurfaceShading::setCloud(const Cloud& cloud, vtkPolyData* poly, vtkActor* a
   apply(poly, actor);
 }
 
-void SurfaceShading::apply(vtkPolyData* poly, vtkActor* actor) const {
-  poly->GetPointData()->SetNormals(normals_);
+void SurfaceShading::clear() {
+  normals_ = nullptr;
+  points_.clear();
+}
+
+void SurfaceShading::light(vtkActor* actor, bool on) {
   vtkProperty* p = actor->GetProperty();
-  if (normals_) {
+  if (on) {
     p->LightingOn();
     p->SetAmbient(kAmbient);
     p->SetDiffuse(kDiffuse);
@@ -70,6 +84,11 @@ void SurfaceShading::apply(vtkPolyData* poly, vtkActor* actor) const {
     p->SetAmbient(0.0);
     p->SetDiffuse(1.0);
   }
+}
+
+void SurfaceShading::apply(vtkPolyData* poly, vtkActor* actor) const {
+  poly->GetPointData()->SetNormals(normals_);
+  light(actor, normals_ != nullptr);
 }
 
 void SurfaceShading::faceCamera(const Eigen::Vector3d& eye) {

@@ -21,6 +21,10 @@ class vtkPolyData;
 
 namespace palpate::widgets::detail {
 
+// One normal per point: the cloud's own when at least 90% of its points carry one, else PCA
+// normals over 16 neighbours; zero where none can be estimated (too few or collinear points).
+std::vector<Eigen::Vector3f> pointNormals(const Cloud& cloud);
+
 class SurfaceShading {
  public:
   // Normals for `finite_cloud` (the points of `poly`, in order) set on `poly`; lighting on
@@ -30,6 +34,10 @@ class SurfaceShading {
   // Takes effect at the next setCloud (call it again for the current cloud).
   void setEnabled(bool on) { enabled_ = on; }
   bool enabled() const { return enabled_; }
+  // Forgets the normals (the actor draws something else, e.g. the object's surface).
+  void clear();
+  // Lighting of `actor` through normals (ambient and diffuse as the points get), or unshaded.
+  static void light(vtkActor* actor, bool on);
   // Flips every normal that faces away from `eye` (the camera position, m); marks the array
   // modified only when one changed.
   void faceCamera(const Eigen::Vector3d& eye);

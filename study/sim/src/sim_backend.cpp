@@ -258,6 +258,7 @@ CaptureResult SimTrialBackend::capture(const CaptureRequest& request) {
   }
   CaptureResult out;
   out.cloud = scene.objects[scene.object_of_interest].cloud;
+  out.grid = gridCells(*shot.cloud, scene.objects[scene.object_of_interest].indices);
   out.base_from_camera = scene.base_from_camera;
   out.source = encodeSource(mesh_name, info);
   return out;

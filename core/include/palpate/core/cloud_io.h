@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "palpate/core/cloud_grid.h"
 #include "palpate/core/types.h"
 
 namespace palpate {
@@ -24,13 +25,14 @@ struct LoadOptions {
 };
 
 struct LoadedCloud {
-  CloudPtr cloud;                      // organized clouds keep width x height and their NaNs
-  std::vector<std::uint32_t> labels;   // per point, when the file has a `label` field
+  CloudPtr cloud;                     // organized clouds keep width x height and their NaNs
+  std::vector<std::uint32_t> labels;  // per point, when the file has a `label` field
+  CloudGrid grid;  // per point, when the file has `grid_row` and `grid_col` fields (saveCloud)
   bool has_color = false;
-  bool has_normals = false;            // false -> normals are NaN
-  bool from_mesh = false;              // sampled from a mesh
+  bool has_normals = false;  // false -> normals are NaN
+  bool from_mesh = false;    // sampled from a mesh
   std::size_t finite_points = 0;
-  std::string format;                  // "pcd ascii", "pcd binary", "ply", "obj mesh", ...
+  std::string format;  // "pcd ascii", "pcd binary", "ply", "obj mesh", ...
 };
 
 // Loads a PCD (ascii, binary, binary_compressed; organized or not), a PLY cloud, or a PLY/OBJ mesh
@@ -49,9 +51,11 @@ struct MeshSampling {
 // Uniform area-weighted samples with interpolated normals and colours.
 CloudPtr sampleMesh(const Mesh& mesh, const MeshSampling& params = {});
 
-// Saves as binary-compressed PCD or binary PLY (by the extension .pcd / .ply).
-// Throws palpate::Error when the file cannot be written.
-void saveCloud(const std::string& path, const Cloud& cloud);
+// Saves as binary-compressed PCD or binary PLY (by the extension .pcd / .ply). A non-empty grid
+// (one cell per point) is written as two more int32 fields, grid_row and grid_col, of a PCD;
+// loadCloud reads them back. Throws palpate::Error when the file cannot be written, for a grid
+// whose size differs from the cloud's, and for a grid with a .ply path (remedy: .pcd).
+void saveCloud(const std::string& path, const Cloud& cloud, const CloudGrid& grid = {});
 
 // Number of points whose x, y and z are finite.
 std::size_t countFinite(const Cloud& cloud);

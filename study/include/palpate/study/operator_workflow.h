@@ -43,6 +43,7 @@ struct OperatorScene {
   std::int64_t trial_id = 0;
   TrialStep step = TrialStep::kSubject;
   CloudPtr cloud;  // the current capture (base frame)
+  CloudGrid grid;  // its depth grid (CaptureResult::grid); empty when not organized
   GraspPool pool;
   std::vector<int> algorithm_ids;  // the algorithm's set: hidden from the subject
   int n_a = 0;                     // what the subject is told

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "palpate/core/cloud_grid.h"
 #include "palpate/core/tactile_data.h"
 #include "palpate/core/types.h"
 #include "palpate/study/study_definition.h"
@@ -40,6 +41,10 @@ struct CaptureRequest {
 
 struct CaptureResult {
   CloudPtr cloud;  // the object of interest, base frame, Z up (after prepareScene), normals if any
+  // Per point of `cloud`, its cell in the camera's depth grid (gridCells of the object's indices
+  // into an organized capture); empty when the capture was not organized. The view draws the
+  // object as a surface over it (docs/architecture.md "The object's depth grid").
+  CloudGrid grid;
   Pose base_from_camera = Pose::Identity();
   std::string source;  // human-readable: "sim:025_mug.ply", "file:...", "camera"
 };

@@ -2,10 +2,13 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "palpate/core/cloud_grid.h"
 #include "palpate/core/types.h"
 #include "palpate/widgets/camera_pose.h"
 #include "palpate/widgets/point_layers.h"
@@ -27,10 +30,11 @@ enum GlyphStateBits : std::uint8_t {
 // (screenshots), so both draw the same thing.
 struct SceneContent {
   CloudConstPtr cloud;  // required for a view with a cloud; may be null (glyphs only)
+  CloudGrid grid;       // the cloud's depth grid (empty: the cloud's own organization, if any)
   PointLayers layers;
   std::vector<TactilePose> tactile_poses;
-  std::vector<Grasp> grasps;  // the pool
-  std::vector<int> subject_pick_ids;
+  std::vector<Grasp> grasps;          // the pool
+  std::vector<int> subject_pick_ids;  // in pick order (the marks' numbers)
   std::vector<int> algorithm_pick_ids;
   GripperOutline outline;
 };
@@ -45,16 +49,26 @@ class CloudScene {
   CloudScene(const CloudScene&) = delete;
   CloudScene& operator=(const CloudScene&) = delete;
 
-  // Replaces the cloud and its layers. Throws palpate::Error (validateLayers), and when no point
-  // is finite. The colour layer falls back to RGB when the current one is absent.
-  void setCloud(CloudConstPtr cloud, const PointLayers& layers = {});
+  // Replaces the cloud and its layers. `grid` gives each point's depth-grid cell (e.g. a
+  // capture's CaptureResult::grid); empty = the cloud's own organization when it is organized.
+  // Throws palpate::Error (validateLayers, validateGrid), and when no point is finite. The colour
+  // layer falls back to RGB when the current one is absent.
+  void setCloud(CloudConstPtr cloud, const PointLayers& layers = {}, const CloudGrid& grid = {});
+  // kSurface by default. Rebuilds what is drawn of the current cloud.
+  void setObjectStyle(ObjectStyle style);
+  ObjectStyle objectStyle() const;
+  // What the current cloud is drawn as (kSurface: one of the two; kPoints: neither).
+  bool drawnAsGridSurface() const;
+  bool drawnAsSplats() const;
+  std::size_t surfaceTriangles() const;  // of the surface drawn now (0 for points)
   // Throws palpate::Error when the layer's array was not given.
   void setColorLayer(ColorLayer layer);
   ColorLayer colorLayer() const;
   bool hasLayer(ColorLayer layer) const;
-  // Point size (px). 0 (the default) = automatic: the cloud's median point spacing as it
-  // projects at the camera's focal distance, so neighbouring points touch and the surface reads as
-  // a surface (docs/subject_view.md). Throws palpate::Error for a negative size.
+  // Point size (px) of kPoints and of grid samples in no triangle. 0 (the default) = automatic: the
+  // cloud's median point spacing as it projects at the camera's focal distance, so neighbouring
+  // points touch and the surface reads as a surface (docs/subject_view.md). Throws palpate::Error
+  // for a negative size.
   void setPointSize(double pixels);
   double pointSize() const;     // as drawn in the last frame (px)
   double pointSpacing() const;  // the cloud's median nearest-neighbour distance (m), 0 = none
@@ -62,20 +76,28 @@ class CloudScene {
   // shape. On by default.
   void setDepthShading(bool on);
   bool depthShading() const;
-  // Headlight shading of the points through a normal per point (the cloud's own, else estimated
+  // Headlight shading of kPoints through a normal per point (the cloud's own, else estimated
   // once per cloud), for views that cannot run eye-dome lighting (CloudView). Off by default, so
-  // colours are drawn as they are.
+  // colours are drawn as they are. A surface (kSurface) is always shaded.
   void setSurfaceShading(bool on);
   bool surfaceShading() const;
 
   void setTactilePoses(const std::vector<TactilePose>& poses);
-  // Replaces the pool's glyphs (all in state kGlyphPool). Each pool grasp is drawn as a light
-  // marker (its pad contacts joined by a line, a short stem along the approach); hovered and
-  // picked grasps also with their full gripper outline (docs/subject_view.md).
+  // Replaces the pool's glyphs (all in state kGlyphPool, no pick order). Each pool grasp is drawn
+  // as a light mark (its two pad contacts as dots, a short stem where the hand comes in); a
+  // picked grasp as a compact mark of its own (larger dots, a thicker stem; the subject's
+  // numbered in pick order); only the hovered grasp with its full gripper outline
+  // (docs/subject_view.md).
   void setGrasps(const std::vector<Grasp>& grasps, const GripperOutline& outline = {});
   // One state per grasp (GlyphStateBits); throws palpate::Error when the size differs. A change
   // of the hover only recolours markers and rebuilds the hovered outline.
   void setGlyphStates(const std::vector<std::uint8_t>& states);
+  // Rows of the subject's picks in pick order: each pick's mark is numbered 1, 2, ... Throws
+  // palpate::Error for a row outside the grasps.
+  void setPickOrder(const std::vector<int>& rows);
+  // The pick numbers drawn in the last frame: (number, row) of each one whose stem's end is in
+  // sight.
+  std::vector<std::pair<int, int>> shownPickNumbers() const;
   const std::vector<GlyphShape>& glyphShapes() const;
   // The pool markers' opacity in [0, 1] (1 by default).
   void setPoolOpacity(double opacity);
@@ -112,7 +134,7 @@ class CloudScene {
   void updateForCamera(int width, int height);
   // Geometry rebuilds so far (tests check that hover rebuilds only the highlight).
   int markerRebuilds() const;
-  int outlineRebuilds() const;
+  int pickMarkRebuilds() const;
 
  private:
   struct Impl;

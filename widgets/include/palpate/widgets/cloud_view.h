@@ -16,9 +16,10 @@ class GraspListModel;
 
 // The interactive 3D view (QVTKOpenGLNativeWidget): a cloud with toggleable colour layers and
 // overlays, the grasp markers of a GraspListModel (the truth), rotate / pan / zoom (VTK's
-// trackball camera), reset and standard views, hover highlight and click picking of the visible
-// marker nearest the cursor (docs/subject_view.md). Tab / Shift+Tab cycle the highlight through
-// the markers under the cursor, Space (or a click at the same spot) picks the highlighted one.
+// trackball camera, pivoting on the object's centre), reset and standard views, hover highlight
+// and click picking of the visible mark nearest the cursor (docs/subject_view.md). Tab /
+// Shift+Tab step the highlight through the marks within reach of the cursor ("k of m", stopping
+// at the first and the last), Space (or a click at the same spot) picks the highlighted one.
 // Without OpenGL it shows "3D view unavailable" and every call is a no-op that returns empty
 // values; nothing crashes.
 //
@@ -36,14 +37,18 @@ class CloudView : public QWidget {
   // (GlSupport::software), where multisampling would multiply the cost of every frame.
   int frameSamples() const;
 
-  // Throws palpate::Error as CloudScene does.
-  void setCloud(CloudConstPtr cloud, const PointLayers& layers = {});
+  // Throws palpate::Error as CloudScene does. `grid`: the cloud's depth grid (TrialScene::grid,
+  // LoadedCloud::grid); empty = the cloud's own organization, if any.
+  void setCloud(CloudConstPtr cloud, const PointLayers& layers = {}, const CloudGrid& grid = {});
   // New layers for the same cloud (e.g. after the inspector recomputed), keeping the camera and,
   // when still available, the colour layer. Throws palpate::Error as setCloud does.
   void setLayers(const PointLayers& layers);
   CloudConstPtr cloud() const { return cloud_; }
   void setColorLayer(ColorLayer layer);
   ColorLayer colorLayer() const;
+  // Surface (the default) or points (supervoxel debugging); keeps the camera.
+  void setObjectStyle(ObjectStyle style);
+  ObjectStyle objectStyle() const;
   bool hasLayer(ColorLayer layer) const;
   void setTactilePoses(const std::vector<TactilePose>& poses);
   void setGripperOutline(const GripperOutline& outline);
@@ -55,6 +60,7 @@ class CloudView : public QWidget {
   void setPickingEnabled(bool enabled) { picking_enabled_ = enabled; }
   void setPickParams(const PickParams& params) { pick_params_ = params; }
 
+  // Frames the object (its centre is the rotation pivot), keeping the view direction.
   void resetView();
   void setStandardView(StandardView view);
   CameraPose cameraPose() const;
@@ -62,6 +68,23 @@ class CloudView : public QWidget {
 
   // World -> widget pixels for the view as it is now (logical px, origin top-left).
   ViewProjection projection() const;
+  // Highlights the grasp with this id as hovering its mark does (e.g. from a list of the picks);
+  // -1 or an id not in the pool clears the highlight.
+  void setHighlightedGrasp(int grasp_id);
+  // "k of m" while several marks are within reach of the cursor (Tab / Shift+Tab step k), ""
+  // otherwise.
+  QString cycleText() const;
+
+  // A place to click for each visible pool mark: in the pixels of grabFrame()'s image (what
+  // --view-screenshot saves), a point on the mark where a click picks exactly that grasp.
+  struct MarkTarget {
+    int grasp_id = -1;
+    int row = -1;
+    QPointF pixel;           // in grabFrame()'s image
+    bool clickable = false;  // false: covered by nearer marks everywhere; Tab reaches it
+  };
+  std::vector<MarkTarget> markTargets() const;
+
   // The glyph a click at `pos` (widget px) would pick (the nearest visible marker); index -1 for
   // none.
   PickResult pickAt(const QPointF& pos) const;
@@ -89,6 +112,9 @@ class CloudView : public QWidget {
   // Every click (press and release without a drag) at `pos` (widget px), glyph or not.
   void clicked(const QPointF& pos);
   void hoveredChanged(int row);
+  // The marks within reach of the cursor changed or Tab stepped: `position` (1-based) of `count`;
+  // count <= 1 means nothing to step through (cycleText() is then "").
+  void cycleChanged(int position, int count, const QString& text);
   // After an interaction that moved the camera (drag, wheel, reset, standard view).
   void viewChanged(const palpate::widgets::CameraPose& camera);
 
@@ -106,7 +132,10 @@ class CloudView : public QWidget {
   GraspListModel* model_;
   std::unique_ptr<Vtk> vtk_;
   std::unique_ptr<CloudScene> scene_;
+  void setHovered(int row);
+  void noteCycle();
   CloudConstPtr cloud_;  // what setCloud was given (point picks)
+  CloudGrid grid_;
   ScreenPicker picker_;  // the glyphs' shapes, refreshed with the model's grasps
   GripperOutline outline_;
   PickParams pick_params_;

@@ -19,13 +19,15 @@ struct RenderOptions {
   int height = 768;  // px, [16, 8192]
   ColorLayer layer = ColorLayer::kRgb;
   StandardView view = StandardView::kIsometric;
-  bool color_bar = true;      // with the saliency layer
-  bool tactile_poses = true;  // when the content has poses
-  bool pool = true;           // when the content has grasps
-  bool algorithm_picks = true;  // the algorithm's picks in blue (false: drawn as pool grasps)
-  bool depth_shading = true;    // eye-dome lighting (CloudScene::setDepthShading)
-  double pool_opacity = 1.0;    // [0, 1]
-  double point_size = 0.0;      // px, >= 0; 0 = from the cloud's spacing (CloudScene)
+  bool color_bar = true;         // with the saliency layer
+  bool tactile_poses = true;     // when the content has poses
+  bool pool = true;              // when the content has grasps
+  bool algorithm_picks = true;   // the algorithm's picks in blue (false: drawn as pool grasps)
+  bool depth_shading = true;     // eye-dome lighting (CloudScene::setDepthShading)
+  bool surface_shading = false;  // headlight shading of kPoints (CloudScene::setSurfaceShading)
+  ObjectStyle style = ObjectStyle::kSurface;  // the object as a surface or as points
+  double pool_opacity = 1.0;                  // [0, 1]
+  double point_size = 0.0;                    // px, >= 0; 0 = from the cloud's spacing (CloudScene)
 };
 
 struct RenderedImage {

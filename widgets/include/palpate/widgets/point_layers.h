@@ -33,6 +33,15 @@ struct PointLayers {
 // value is outside [0, 1] (naming the array, the index and the remedy).
 void validateLayers(const Cloud& cloud, const PointLayers& layers);
 
+// How the object is drawn (docs/subject_view.md "The object"). kSurface: a shaded surface, the
+// triangles over the depth grid when the cloud has one (an organized cloud, or a CloudGrid from
+// the capture), else splats sized from the local spacing and oriented by the normals. kPoints:
+// each point as a square (supervoxel debugging).
+enum class ObjectStyle { kSurface, kPoints };
+const char* toString(ObjectStyle style);
+// "surface" | "points"; throws palpate::Error naming the text.
+ObjectStyle objectStyleFromString(const std::string& text);
+
 // Overlays drawn over the cloud, each toggled on its own.
 enum class Overlay {
   kTactilePoses,    // Fig. 3: green from small regions, blue from supervoxels

@@ -22,16 +22,17 @@ struct GripperOutline {
   double pad_width = 0.030;         // tactile pad along z, centred on the origin, > 0
 };
 
-// What the view and the picker know of one grasp, in world coordinates (m). The light marker
-// (what the pool shows by default) is the two pad contact points joined by a line, and a short
-// stem from the grasp origin back along the approach; the full outline is drawn only for
-// hovered and picked grasps.
+// What the view and the picker know of one grasp, in world coordinates (m). Its mark (the only
+// part that can be clicked) is the two pad contact points as dots and a short stem from where
+// the approach axis meets the object's surface back along the approach (where the hand comes
+// in); the full outline is drawn only for the hovered grasp.
 struct GlyphShape {
   Eigen::Vector3d handle = Eigen::Vector3d::Zero();  // the grasp origin (between the pads)
   Eigen::Vector3d contacts[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  Eigen::Vector3d stem_end = Eigen::Vector3d::Zero();  // handle - marker_stem * approach
+  Eigen::Vector3d stem_base = Eigen::Vector3d::Zero();  // the stem's start (handle until snapped)
+  Eigen::Vector3d stem_end = Eigen::Vector3d::Zero();   // stem_base - marker_stem * approach
   Eigen::Vector3d approach = Eigen::Vector3d::UnitX();  // unit, towards the object
-  std::vector<Eigen::Vector3d> segments;  // the gripper outline (points 2k, 2k+1)
+  std::vector<Eigen::Vector3d> segments;                // the gripper outline (points 2k, 2k+1)
 };
 
 // The outline of a parallel-jaw gripper at a grasp: both fingers (inner faces at y = +-width/2,
@@ -41,9 +42,12 @@ GlyphShape gripperGlyph(const Grasp& grasp, const GripperOutline& outline = {});
 
 // Moves a glyph's contacts onto the object: of the cloud points between the pads (within the
 // pads' extent along x and z, and at most 5 mm outside the opening along y), the one with the
-// smallest y becomes contact 0 and the one with the largest y contact 1, so the marker shows
-// where the pads touch. `near` are the indices of the cloud points to consider (e.g. a radius
-// search around the grasp origin). Contacts stay where they were when no point is there.
+// smallest y becomes contact 0 and the one with the largest y contact 1 (each moved 1.5 mm
+// outwards along the closing axis, so a surface drawn through the point leaves its dot whole),
+// so the mark shows where the pads touch. The stem starts where the approach axis enters the
+// object: of the points within 4 mm of the axis, the one farthest back along the approach (smallest
+// x), so the stem stands on the surface the hand comes in over. `near` are the indices of the cloud
+// points to consider (e.g. a radius search around the grasp origin). What finds no point stays put.
 void snapContacts(GlyphShape& glyph, const Grasp& grasp, const Cloud& cloud,
                   const std::vector<int>& near, const GripperOutline& outline = {});
 
@@ -103,20 +107,16 @@ struct PickResult {
 int nearestProjectedPoint(const Cloud& cloud, const ViewProjection& view,
                           const Eigen::Vector2d& click, double radius_px = 6.0);
 
-// Nearest-marker search in screen space (docs/subject_view.md): each glyph's
-// marker (contact line and stem; for outlined glyphs, the outline too) is sampled, the samples
-// are projected with the view's matrix and tested against the occluder, and the click's distance
-// to the visible pieces is measured. Hidden parts never count, so a marker behind the object is
-// never picked through it. Ties go to the nearer part (depth), then the lower index. Exact up to
-// the sampling (a few px) and linear in the number of glyphs.
+// Nearest-mark search in screen space (docs/subject_view.md): each glyph's mark (the stem,
+// sampled, and the two contact dots; never the outline) is projected with the view's matrix and
+// tested against the occluder, and the click's distance to the visible pieces is measured. Hidden
+// parts never count, so a marker behind the object is never picked through it. Ties go to the
+// nearer part (depth), then the lower index. Exact up to the sampling (a few px) and linear in the
+// number of glyphs.
 class ScreenPicker {
  public:
   void setGlyphs(std::vector<GlyphShape> glyphs);
   const std::vector<GlyphShape>& glyphs() const { return glyphs_; }
-  // Glyphs drawn with their full outline (picked): the outline is pickable too. One flag per
-  // glyph; any other size means none.
-  void setOutlined(std::vector<char> outlined) { outlined_ = std::move(outlined); }
-
   // Every glyph with a visible part within params.radius_px of the click, nearest first (the
   // order Tab cycles through). Throws palpate::Error for an empty view.
   std::vector<PickResult> candidates(const ViewProjection& view, const Eigen::Vector2d& click,
@@ -125,10 +125,14 @@ class ScreenPicker {
   PickResult pick(const ViewProjection& view, const Eigen::Vector2d& click,
                   const PickParams& params = {}, const DepthOccluder* occluder = nullptr) const;
 
-  // For each glyph a pixel on a visible part of its marker (the visible sample nearest the stem's
-  // end), NaN when no part is visible or in front of the camera.
+  // For each glyph a pixel on a visible part of its mark (the visible sample nearest the stem's
+  // end, else a contact dot), NaN when no part is visible or in front of the camera.
   std::vector<Eigen::Vector2d> visibleAnchors(const ViewProjection& view,
                                               const DepthOccluder* occluder = nullptr) const;
+  // Every visible sample of glyph i's mark (widget px): the stem from its outer end, then the
+  // contact dots. Throws palpate::Error for an index outside the glyphs.
+  std::vector<Eigen::Vector2d> visiblePoints(std::size_t i, const ViewProjection& view,
+                                             const DepthOccluder* occluder = nullptr) const;
 
  private:
   struct Sample {
@@ -141,7 +145,6 @@ class ScreenPicker {
                    std::vector<std::vector<Sample>>& runs) const;
 
   std::vector<GlyphShape> glyphs_;
-  std::vector<char> outlined_;
 };
 
 }  // namespace palpate::widgets

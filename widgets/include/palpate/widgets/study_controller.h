@@ -28,6 +28,7 @@ struct SubjectEvent;
 struct TrialScene {
   std::int64_t trial_id = 0;
   CloudPtr cloud;      // the capture (base frame)
+  CloudGrid grid;      // its depth grid; empty when not organized (the view draws splats)
   PointLayers layers;  // regions, supervoxels, saliency of computeSaliency on the capture
   std::vector<TactilePose> tactile_poses;
   std::shared_ptr<const SaliencyMap> map;  // the layers' source (the inspector shows it)

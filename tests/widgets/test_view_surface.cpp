@@ -1,0 +1,243 @@
+// What the subject sees in the live view (docs/subject_view.md): the object as a surface with no
+// gaps and no skin across depth jumps, compact pick marks numbered in pick order, a hover that
+// tells picked from unpicked, marks listed for automated clicks that pick exactly their grasp,
+// and a camera that pivots on the object and never moves while the subject picks. Needs an X
+// display (Xvfb).
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+#include <QApplication>
+#include <QMouseEvent>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "palpate/core/error.h"
+#include "palpate/widgets/cloud_view.h"
+#include "palpate/widgets/demo_pool.h"
+#include "palpate/widgets/grasp_list_model.h"
+#include "palpate/widgets/subject_selection.h"
+#include "palpate/widgets/view_metrics.h"
+#include "widget_test_util.h"
+
+namespace palpate::widgets {
+namespace {
+
+using palpate::testing::sphereCloud;
+
+// A bump seen by a camera above it: an organized rows x cols grid (x, y in a 10 cm square,
+// z a smooth dome up to 3 cm), with NaN cells where `hole` says; columns >= `step_col` are
+// lifted by `step` (m): a depth jump the surface must not bridge.
+CloudPtr organizedBump(int rows, int cols, int step_col = 1 << 30, double step = 0.0) {
+  auto cloud =
+      std::make_shared<Cloud>(static_cast<std::uint32_t>(cols), static_cast<std::uint32_t>(rows));
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      PointT& p = cloud->at(static_cast<std::size_t>(r) * cols + c);
+      const double x = 0.1 * c / (cols - 1) - 0.05, y = 0.1 * r / (rows - 1) - 0.05;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      p.z = static_cast<float>(0.03 * std::exp(-(x * x + y * y) / 0.001) +
+                               (c >= step_col ? step : 0));
+      p.r = 200;
+      p.g = static_cast<std::uint8_t>(80 + r % 100);
+      p.b = 60;
+      p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  cloud->is_dense = true;
+  return cloud;
+}
+
+struct Shown {
+  GraspListModel model;
+  SubjectSelection selection{&model};
+  std::unique_ptr<CloudView> view;
+  explicit Shown(int w = 640, int h = 480) {
+    view = std::make_unique<CloudView>(&model);
+    QObject::connect(view.get(), &CloudView::glyphClicked, &selection, &SubjectSelection::toggle);
+    view->resize(w, h);
+    view->show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(view.get()));
+  }
+  RenderedImage frame() {
+    const QImage f = view->grabFrame().convertToFormat(QImage::Format_RGB888);
+    RenderedImage out;
+    out.width = f.width();
+    out.height = f.height();
+    out.rgb.resize(static_cast<std::size_t>(f.width()) * f.height() * 3);
+    for (int y = 0; y < f.height(); ++y) {
+      std::copy(f.constScanLine(y), f.constScanLine(y) + 3 * f.width(),
+                out.rgb.begin() + static_cast<std::ptrdiff_t>(3) * f.width() * y);
+    }
+    return out;
+  }
+};
+
+TEST(ViewSurface, AnOrganizedCaptureIsASurfaceWithoutGapsAndPointsShowThem) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  ASSERT_TRUE(s.view->glAvailable()) << s.view->unavailableReason().toStdString();
+  // A sparse grid (60 x 60 samples over the view): as points it shows the background through.
+  s.view->setCloud(organizedBump(60, 60));
+  s.view->setStandardView(StandardView::kTop);
+  ASSERT_TRUE(s.view->scene()->drawnAsGridSurface());
+  const GapMeasure surface = measureGaps(s.frame());
+  s.view->setObjectStyle(ObjectStyle::kPoints);
+  EXPECT_FALSE(s.view->scene()->drawnAsGridSurface());
+  const GapMeasure points = measureGaps(s.frame());
+  std::cout << "gaps: surface " << 100 * surface.share() << "%, points " << 100 * points.share()
+            << "% of " << surface.outline_px << " px\n";
+  EXPECT_GT(surface.outline_px, 50000u);
+  EXPECT_LE(surface.share(), 0.02);
+  EXPECT_GT(points.share(), 0.05);  // the measure sees gaps where there are some
+}
+
+TEST(ViewSurface, NoSkinAcrossADepthJump) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // 40 x 40 grid: 2 x 39 x 39 triangles when whole; a 5 cm step between columns 19 and 20
+  // removes the 2 x 39 triangles across it, and a 1 mm step (a surface) removes none.
+  s.view->setCloud(organizedBump(40, 40));
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 39);
+  s.view->setCloud(organizedBump(40, 40, 20, 0.05));
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 38);
+  s.view->setCloud(organizedBump(40, 40, 20, 0.001));
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 39);
+  // The same points with their grid cells given explicitly (a segmented object from a capture):
+  // unorganized cloud, same triangles.
+  const CloudPtr grid_cloud = organizedBump(40, 40, 20, 0.05);
+  auto flat = std::make_shared<Cloud>(*grid_cloud);
+  flat->width = static_cast<std::uint32_t>(flat->size());
+  flat->height = 1;
+  CloudGrid cells;
+  for (std::size_t i = 0; i < flat->size(); ++i) {
+    cells.row.push_back(static_cast<std::int32_t>(i / 40));
+    cells.col.push_back(static_cast<std::int32_t>(i % 40));
+  }
+  s.view->setCloud(flat, {}, cells);
+  EXPECT_TRUE(s.view->scene()->drawnAsGridSurface());
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 38);
+  cells.row.pop_back();
+  EXPECT_THROW(s.view->setCloud(flat, {}, cells), Error);
+}
+
+TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  s.view->setCloud(sphereCloud(4000));
+  EXPECT_TRUE(s.view->scene()->drawnAsSplats());
+  const GapMeasure splats = measureGaps(s.frame());
+  std::cout << "splat gaps " << 100 * splats.share() << "%\n";
+  EXPECT_GT(splats.outline_px, 50000u);
+  EXPECT_LE(splats.share(), 0.02);
+}
+
+TEST(ViewSurface, ASimulatedSubjectClicksEveryListedMarkOfADensePoolAndGetsEachOne) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s(640, 480);
+  const CloudPtr cloud = sphereCloud(6000);
+  s.view->setCloud(cloud);
+  s.model.setGrasps(syntheticGlyphPool(*cloud, 500, 11).grasps);
+  s.selection.begin(500);
+  s.view->render();
+  const CameraPose camera = s.view->cameraPose();
+  const auto targets = s.view->markTargets();
+  int clickable = 0;
+  for (const auto& t : targets) clickable += t.clickable;
+  std::cout << targets.size() << " visible marks, " << clickable << " clickable\n";
+  EXPECT_GT(targets.size(), 200u);
+  EXPECT_GE(clickable, static_cast<int>(0.9 * targets.size()));
+  QWidget* w = s.view->renderWidget();
+  const double sx = static_cast<double>(s.view->grabFrame().width()) / w->width();
+  QSignalSpy clicked(s.view.get(), &CloudView::glyphClicked);
+  int picked = 0;
+  for (const auto& t : targets) {
+    if (!t.clickable) continue;
+    const QPoint p(static_cast<int>(std::lround(t.pixel.x() / sx)),
+                   static_cast<int>(std::lround(t.pixel.y() / sx)));
+    clicked.clear();
+    QMouseEvent move(QEvent::MouseMove, p, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(w, &move);  // the hand goes there, then clicks
+    QTest::mouseClick(w, Qt::LeftButton, Qt::NoModifier, p);
+    ASSERT_EQ(clicked.count(), 1) << "grasp " << t.grasp_id;
+    EXPECT_EQ(clicked.at(0).at(0).toInt(), t.row) << "grasp " << t.grasp_id;
+    ++picked;
+    // Each click picks its grasp and unpicks nothing.
+    ASSERT_EQ(static_cast<int>(s.model.subjectPickRows().size()), picked);
+    EXPECT_TRUE(s.model.subjectPicked(t.row));
+  }
+  // Picking never moved the camera.
+  EXPECT_TRUE(s.view->cameraPose().approx(camera, 1e-12));
+}
+
+TEST(ViewSurface, PicksAreNumberedInPickOrderAndHoverTellsPickedFromUnpicked) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  const CloudPtr cloud = sphereCloud(4000);
+  s.view->setCloud(cloud);
+  s.model.setGrasps(syntheticGlyphPool(*cloud, 40, 5).grasps);
+  s.view->render();
+  std::vector<int> front;
+  for (const auto& t : s.view->markTargets()) {
+    if (t.clickable && !s.view->scene()->dimmedGlyphs()[static_cast<std::size_t>(t.row)]) {
+      front.push_back(t.row);
+    }
+  }
+  ASSERT_GE(front.size(), 4u);
+  for (int k : {2, 0, 1}) s.model.setSubjectPicked(front[static_cast<std::size_t>(k)], true);
+  s.view->render();
+  const auto numbers = s.view->scene()->shownPickNumbers();
+  ASSERT_EQ(numbers.size(), 3u);
+  EXPECT_EQ(numbers[0], std::make_pair(1, front[2]));
+  EXPECT_EQ(numbers[1], std::make_pair(2, front[0]));
+  EXPECT_EQ(numbers[2], std::make_pair(3, front[1]));
+  // No gripper outline for a pick: only the hovered grasp has one, yellow when unpicked and
+  // orange when picked (a click removes it).
+  auto countNear = [](const QImage& img, QRgb want) {
+    std::size_t n = 0;
+    for (int y = 0; y < img.height(); ++y) {
+      for (int x = 0; x < img.width(); ++x) {
+        const QRgb c = img.pixel(x, y);
+        n += std::abs(qRed(c) - qRed(want)) <= 20 && std::abs(qGreen(c) - qGreen(want)) <= 20 &&
+             std::abs(qBlue(c) - qBlue(want)) <= 20;
+      }
+    }
+    return n;
+  };
+  const QRgb yellow = qRgb(255, 217, 0), orange = qRgb(255, 110, 40);
+  s.view->setHighlightedGrasp(s.model.grasps()[static_cast<std::size_t>(front[3])].id);
+  EXPECT_EQ(s.model.hoveredRow(), front[3]);
+  QImage f = s.view->grabFrame();
+  EXPECT_GT(countNear(f, yellow), 30u);
+  EXPECT_EQ(countNear(f, orange), 0u);
+  s.view->setHighlightedGrasp(s.model.grasps()[static_cast<std::size_t>(front[0])].id);
+  EXPECT_EQ(s.model.hoveredRow(), front[0]);
+  f = s.view->grabFrame();
+  EXPECT_GT(countNear(f, orange), 30u);
+  EXPECT_EQ(countNear(f, yellow), 0u);
+  s.view->setHighlightedGrasp(-1);
+  EXPECT_EQ(s.model.hoveredRow(), -1);
+  f = s.view->grabFrame();
+  EXPECT_EQ(countNear(f, orange) + countNear(f, yellow), 0u);
+}
+
+TEST(ViewSurface, ResetViewFramesTheObjectAroundItsCentre) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  const CloudPtr cloud = sphereCloud(3000, 0.05, Eigen::Vector3d(0.2, -0.1, 0.05));
+  s.view->setCloud(cloud);
+  CameraPose p = s.view->cameraPose();
+  const Eigen::Vector3d centre(0.2, -0.1, 0.05);
+  EXPECT_LT((p.focal_point - centre).norm(), 1e-3);
+  p.focal_point += Eigen::Vector3d(0.3, 0, 0);  // panned away
+  p.position += Eigen::Vector3d(0.3, 0, 0);
+  s.view->setCameraPose(p);
+  s.view->resetView();
+  EXPECT_LT((s.view->cameraPose().focal_point - centre).norm(), 1e-3);
+}
+
+}  // namespace
+}  // namespace palpate::widgets

@@ -1,0 +1,195 @@
+// CloudScene's camera: framing on the object's centre (the rotation pivot), standard views,
+// poses and the world -> pixel projection (docs/subject_view.md "Framing").
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <vtkCamera.h>
+#include <vtkMath.h>
+#include <vtkMatrix4x4.h>
+
+#include "cloud_scene_impl.h"
+
+namespace palpate::widgets {
+namespace {
+// The object fills this share of the view's height or width when framed.
+constexpr double kFrameFill = 0.85;
+}  // namespace
+
+// The camera's clipping range over the cloud and the overlays (the shared camera's range must
+// hold both layers; the renderer's own reset sees only the cloud).
+void CloudScene::Impl::resetClipping() {
+  if (overlay.Get() == renderer.Get()) {
+    renderer->ResetCameraClippingRange();
+    return;
+  }
+  double a[6], b[6];
+  renderer->ComputeVisiblePropBounds(a);
+  overlay->ComputeVisiblePropBounds(b);
+  if (!vtkMath::AreBoundsInitialized(b)) {
+    renderer->ResetCameraClippingRange();
+    return;
+  }
+  if (!vtkMath::AreBoundsInitialized(a)) std::copy(b, b + 6, a);
+  for (int k = 0; k < 3; ++k) {
+    a[2 * k] = std::min(a[2 * k], b[2 * k]);
+    a[2 * k + 1] = std::max(a[2 * k + 1], b[2 * k + 1]);
+  }
+  renderer->ResetCameraClippingRange(a);
+}
+
+// Pixels per metre at the focal distance for a viewport height of h px.
+double CloudScene::Impl::pixelsPerMetre(int h) const {
+  vtkCamera* cam = renderer->GetActiveCamera();
+  if (cam->GetParallelProjection()) return h / (2.0 * cam->GetParallelScale());
+  const double half = 0.5 * cam->GetViewAngle() * M_PI / 180.0;
+  return h / (2.0 * cam->GetDistance() * std::tan(half));
+}
+
+double CloudScene::Impl::aspect() const {
+  if (renderer->GetRenderWindow()) {
+    const int* size = renderer->GetSize();
+    if (size[0] > 0 && size[1] > 0) return static_cast<double>(size[0]) / size[1];
+  }
+  return 4.0 / 3.0;
+}
+
+// Places the camera on `back` (unit, focal point to camera) looking at the object's centre (the
+// rotation pivot), at the smallest distance at which the object's points fill kFrameFill of the
+// view: for a point at lateral offsets (x, y) and height z towards the camera, the camera
+// distance D must satisfy |x| <= tx (D - z) and |y| <= ty (D - z).
+void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector3d& up_in) {
+  vtkCamera* cam = renderer->GetActiveCamera();
+  const Eigen::Vector3d back = back_in.normalized();
+  const Eigen::Vector3d up = (up_in - up_in.dot(back) * back).normalized();
+  const Eigen::Vector3d right = up.cross(back);
+  const Eigen::Vector3d focal = centre;
+  if (samples->empty()) {
+    const Eigen::Vector3d pos = focal + back;
+    cam->SetFocalPoint(focal.data());
+    cam->SetPosition(pos.data());
+    cam->SetViewUp(up.data());
+    renderer->ResetCamera();
+    return;
+  }
+  const double ty = std::tan(0.5 * cam->GetViewAngle() * M_PI / 180.0) * kFrameFill;
+  const double tx = ty * aspect();
+  double need = 0.0, zmax = -std::numeric_limits<double>::infinity();
+  for (const PointT& p : *samples) {
+    const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - focal;
+    const double x = q.dot(right), y = q.dot(up), z = q.dot(back);
+    need = std::max({need, z + std::abs(x) / tx, z + std::abs(y) / ty});
+    zmax = std::max(zmax, z);
+  }
+  const double distance = std::max(need, zmax + 1e-3);
+  const Eigen::Vector3d pos = focal + distance * back;
+  cam->SetFocalPoint(focal.data());
+  cam->SetPosition(pos.data());
+  cam->SetViewUp(up.data());
+  if (cam->GetParallelProjection()) {
+    double half = 0.0;
+    for (const PointT& p : *samples) {
+      const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - focal;
+      half = std::max({half, std::abs(q.dot(up)), std::abs(q.dot(right)) / aspect()});
+    }
+    cam->SetParallelScale(std::max(half, 1e-3) / kFrameFill);
+  }
+  resetClipping();
+}
+
+void CloudScene::resetView() {
+  Impl& d = *impl_;
+  vtkCamera* cam = d.renderer->GetActiveCamera();
+  Eigen::Vector3d pos, focal, up;
+  cam->GetPosition(pos.data());
+  cam->GetFocalPoint(focal.data());
+  cam->GetViewUp(up.data());
+  Eigen::Vector3d back = pos - focal;
+  if (!(back.norm() > 0.0)) back = Eigen::Vector3d(-1, -1, 1);
+  d.frame(back, up);
+}
+
+void CloudScene::setStandardView(StandardView view) {
+  Impl& d = *impl_;
+  Eigen::Vector3d dir = -Eigen::Vector3d::UnitY(), up = Eigen::Vector3d::UnitZ();
+  // Camera position relative to the centre (base frame: X left-right, Y front-back, Z up).
+  switch (view) {
+    case StandardView::kFront:
+      dir = -Eigen::Vector3d::UnitY();
+      break;
+    case StandardView::kBack:
+      dir = Eigen::Vector3d::UnitY();
+      break;
+    case StandardView::kLeft:
+      dir = -Eigen::Vector3d::UnitX();
+      break;
+    case StandardView::kRight:
+      dir = Eigen::Vector3d::UnitX();
+      break;
+    case StandardView::kTop:
+      dir = Eigen::Vector3d::UnitZ();
+      up = Eigen::Vector3d::UnitY();
+      break;
+    case StandardView::kBottom:
+      dir = -Eigen::Vector3d::UnitZ();
+      up = Eigen::Vector3d::UnitY();
+      break;
+    case StandardView::kIsometric:
+      dir = Eigen::Vector3d(-1, -1, 1).normalized();
+      break;
+  }
+  d.frame(dir, up);
+}
+
+CameraPose CloudScene::cameraPose() const {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  CameraPose p;
+  cam->GetPosition(p.position.data());
+  cam->GetFocalPoint(p.focal_point.data());
+  cam->GetViewUp(p.view_up.data());
+  p.view_angle_deg = cam->GetViewAngle();
+  p.parallel = cam->GetParallelProjection() != 0;
+  p.parallel_scale = cam->GetParallelScale();
+  return p;
+}
+
+void CloudScene::setCameraPose(const CameraPose& p) {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  cam->SetPosition(p.position.data());
+  cam->SetFocalPoint(p.focal_point.data());
+  cam->SetViewUp(p.view_up.data());
+  cam->SetViewAngle(p.view_angle_deg);
+  cam->SetParallelProjection(p.parallel ? 1 : 0);
+  cam->SetParallelScale(p.parallel_scale);
+  impl_->resetClipping();
+}
+
+ViewProjection CloudScene::projection(int width, int height) const {
+  Impl& d = *impl_;
+  d.resetClipping();
+  ViewProjection v;
+  v.width = width;
+  v.height = height;
+  vtkMatrix4x4* m = d.renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+      static_cast<double>(width) / std::max(1, height), -1.0, 1.0);
+  vtkMatrix4x4* e = d.renderer->GetActiveCamera()->GetViewTransformMatrix();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      v.world_to_ndc(r, c) = m->GetElement(r, c);
+      v.world_to_eye(r, c) = e->GetElement(r, c);
+    }
+  }
+  return v;
+}
+
+Eigen::Vector2d CloudScene::vtkWorldToDisplay(const Eigen::Vector3d& w) const {
+  vtkRenderer* r = impl_->renderer;
+  r->SetWorldPoint(w.x(), w.y(), w.z(), 1.0);
+  r->WorldToDisplay();
+  double out[3];
+  r->GetDisplayPoint(out);
+  return {out[0], out[1]};
+}
+
+}  // namespace palpate::widgets

@@ -1,0 +1,57 @@
+#pragma once
+
+// The object as a surface (docs/subject_view.md "The object"): a cloud from an organized capture
+// becomes triangles over its depth grid, where grid neighbours are close in 3D (no skin across
+// depth jumps); any other cloud becomes splats, small discs in each point's tangent plane sized
+// from the local spacing. Both carry the points' colour arrays (every vertex of a splat those of
+// its point) and normals that agree with the triangles' winding, so VTK's two-sided headlight
+// shades them from either side.
+
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include <Eigen/Core>
+
+#include "palpate/core/cloud_grid.h"
+#include "palpate/core/types.h"
+
+class vtkPolyData;
+
+namespace palpate::widgets::detail {
+
+struct SurfaceParams {
+  // A triangle is kept when each edge is at most this many times the smaller local grid pitch of
+  // its two ends (the shortest edge to a grid neighbour): a surface seen at 80 deg stretches an
+  // edge about 6 times, a step of a few centimetres at the object's edge 10 times or more.
+  double max_edge_ratio = 6.0;
+  // Splats: radius = this share of the distance to the 6th nearest neighbour (covers all but
+  // about 1% of a uniformly sampled surface), within [0.5, 3] times the median of those radii.
+  double splat_scale = 0.9;
+};
+
+struct BuiltSurface {
+  vtkSmartPointer<vtkPolyData> poly;  // null: nothing built (fewer than 3 points)
+  bool from_grid = false;             // triangles over the grid (else splats)
+  std::size_t triangles = 0;
+  std::size_t loose_points = 0;  // grid samples in no triangle, drawn as points
+};
+
+// The cells of `kept` (indices into the cloud of `points`' points, in order) on the grid: the
+// given grid, or the organized cloud's own (row i / width, column i % width). Empty rows when
+// neither is there.
+CloudGrid keptCells(const Cloud& cloud, const CloudGrid& grid, const std::vector<int>& kept);
+
+// Triangles over the grid. `points` holds one VTK point per kept point, with its point-data
+// arrays; `cells` their grid cells. Returns the mesh (same points and arrays, polygons, loose
+// samples as vertices, normals from the triangles).
+BuiltSurface gridSurface(vtkPolyData* points, const CloudGrid& cells,
+                         const SurfaceParams& params = {});
+
+// Splats: `finite` are the kept points (same order as `points`), `normals` one per point (from
+// the cloud or estimated; a non-finite normal gets a splat facing +z).
+BuiltSurface splatSurface(vtkPolyData* points, const Cloud& finite,
+                          const std::vector<Eigen::Vector3f>& normals,
+                          const SurfaceParams& params = {});
+
+}  // namespace palpate::widgets::detail
