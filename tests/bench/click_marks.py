@@ -36,7 +36,6 @@ def main():
     chosen = marks[::step][: a.clicks]
     ratio = m.get("device_pixel_ratio", 1.0)
     ox, oy = m["origin_on_screen"]
-    good = unpicks = 0
     for t in chosen:
         before = len(events(a.events))
         x = int(round(ox + t["x"] / ratio))
@@ -46,14 +45,15 @@ def main():
         subprocess.run(["xdotool", "click", "1"], check=True)
         time.sleep(a.delay)
         new = [e for e in events(a.events)[before:] if e["kind"] in ("select", "deselect")]
-        hit = any(e["kind"] == "select" and e["grasp_id"] == t["grasp_id"] for e in new)
-        lost = sum(1 for e in new if e["kind"] == "deselect")
-        good += hit
-        unpicks += lost
         print(f"grasp {t['grasp_id']:4d} at ({x}, {y}): "
               + (", ".join(f"{e['kind']} {e['grasp_id']}" for e in new) or "nothing"))
-    print(f"{good} of {len(chosen)} clicks picked their grasp, {unpicks} unpicks of another grasp")
-    return 0 if good * 20 >= 19 * len(chosen) and unpicks == 0 else 1
+    # An event may reach the file after its click's wait: the tally is over the whole file.
+    time.sleep(a.delay)
+    picked = {e["grasp_id"] for e in events(a.events) if e["kind"] == "select"}
+    lost = sum(1 for e in events(a.events) if e["kind"] == "deselect")
+    good = sum(1 for t in chosen if t["grasp_id"] in picked)
+    print(f"{good} of {len(chosen)} clicks picked their grasp, {lost} unpicks of another grasp")
+    return 0 if good * 20 >= 19 * len(chosen) and lost == 0 else 1
 
 
 if __name__ == "__main__":

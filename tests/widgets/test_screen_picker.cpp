@@ -222,7 +222,7 @@ TEST(GripperGlyph, FingersSitAtTheOpeningAndTheTipsAheadOfTheOrigin) {
 
 // A 4 cm cube of points around a top grasp (approach -z, closing x, 4 cm open): the dots go to
 // the outermost points along the closing axis, 1.5 mm outside them; the stem starts on the top
-// face, where the approach axis enters the object, and rises 15 mm.
+// face, where the approach axis enters the object, and rises marker_stem.
 TEST(GripperGlyph, SnapPutsTheDotsOnThePadSidesAndTheStemOnTheFaceTheHandComesOver) {
   Cloud cube;
   for (int i = -10; i <= 10; ++i) {

@@ -161,6 +161,8 @@ BuiltSurface gridSurface(vtkPolyData* points, const CloudGrid& cells, const Surf
   m.measurePitch();
   m.mesh();
   if (m.triangles == 0) return out;
+  // Samples in no triangle are drawn as points (of the automatic size). Not every sample: a
+  // point is lit from its normal's side only, so behind the surface they would mottle it.
   vtkNew<vtkCellArray> loose;
   for (std::size_t k = 0; k < pos.size(); ++k) {
     if (m.used[k]) continue;

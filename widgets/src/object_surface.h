@@ -43,8 +43,8 @@ struct BuiltSurface {
 CloudGrid keptCells(const Cloud& cloud, const CloudGrid& grid, const std::vector<int>& kept);
 
 // Triangles over the grid. `points` holds one VTK point per kept point, with its point-data
-// arrays; `cells` their grid cells. Returns the mesh (same points and arrays, polygons, loose
-// samples as vertices, normals from the triangles).
+// arrays; `cells` their grid cells. Returns the mesh (same points and arrays, polygons, samples
+// in no triangle as vertices, normals from the triangles).
 BuiltSurface gridSurface(vtkPolyData* points, const CloudGrid& cells,
                          const SurfaceParams& params = {});
 

@@ -162,7 +162,7 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (a + t * ab - p).norm();
 }
 
-// Samples of the stem (15 mm; at the subject view's scale, ~3-5 px per mm, one every few px).
+// Samples of the stem (8 mm; at the subject view's scale, ~3-5 px per mm, one every few px).
 constexpr int kStemSamples = 6;
 
 }  // namespace

@@ -17,7 +17,7 @@ struct GripperOutline {
   double finger_depth = 0.060;      // fingertip to palm face along -x, > 0
   double finger_thickness = 0.012;  // finger extent along y outside the pad face, >= 0
   double stem_length = 0.040;       // wrist line behind the palm along -x, >= 0
-  double marker_stem = 0.015;       // the light marker's stem, from the origin along -x, >= 0
+  double marker_stem = 0.008;       // the mark's stem, back along -x from where it starts, >= 0
   double pad_length = 0.055;        // tactile pad along x, centred on the origin, > 0
   double pad_width = 0.030;         // tactile pad along z, centred on the origin, > 0
 };
