@@ -138,9 +138,18 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(subject_panel_, &widgets::SubjectPanel::resetViewRequested, view_,
           &widgets::CloudView::resetView);
   // A row of the pick list under the pointer highlights its grasp as hovering it in the view
-  // does. (The integrator may route this to CloudView's own highlight once it has one.)
-  connect(subject_panel_, &widgets::SubjectPanel::graspHovered, this,
-          [this](int grasp_id) { model_->setHoveredRow(model_->rowOfId(grasp_id)); });
+  // does; where marks crowd under the cursor, the panel says which of them Tab has reached.
+  connect(subject_panel_, &widgets::SubjectPanel::graspHovered, view_,
+          &widgets::CloudView::setHighlightedGrasp);
+  connect(view_, &widgets::CloudView::cycleChanged, subject_panel_,
+          [this](int, int count, const QString& text) {
+            const QString prefix = "Tab / Shift+Tab: ";
+            if (count >= 2) {
+              subject_panel_->setNotice(prefix + text + " marks under the cursor; Space picks");
+            } else if (subject_panel_->noticeText().startsWith(prefix)) {
+              subject_panel_->setNotice({});  // only the cycle's own line, never another message
+            }
+          });
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::recordEvent);
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::onSubjectEvent);
   connect(selection_, &widgets::SubjectSelection::refused, this,
