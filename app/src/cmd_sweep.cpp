@@ -8,12 +8,15 @@
 #include <memory>
 
 #include "command_registry.h"
+#ifdef PALPATE_WITH_GUI
+#include "gui_commands.h"
+#include "launch_gui.h"
+#endif
 #include "palpate/core/error.h"
 #include "palpate/study/study_definition.h"
 #include "palpate/study/sweep.h"
 #include "palpate/study/sweep_report.h"
 #ifdef PALPATE_WITH_GUI
-#include "palpate/widgets/sweep_plots.h"
 #endif
 
 namespace palpate::app {
@@ -77,7 +80,14 @@ void runSweepReport(const SweepOptions& o) {
   const SweepReport r = writeSweepReport(o.dir, o.out);
   std::size_t plots = 0;
 #ifdef PALPATE_WITH_GUI
-  plots = widgets::writeSweepPlots(r.plots, o.out).size();
+  // Drawn by palpate-gui (Qt), which the headless palpate does not load (docs/architecture.md
+  // "The two executables").
+  if (!r.plots.empty()) {
+    std::string printed;
+    const int code = runGuiPart({kSweepPlotsCommand, "--dir", o.dir, "--out", o.out}, printed);
+    if (code != 0) throw CLI::RuntimeError(code);  // palpate-gui said why on stderr
+    plots = std::stoul(printed);
+  }
 #endif
   std::cout << "sweep report: " << r.finished << " of " << r.combinations
             << " combination(s) finished, " << r.missing.size() << " missing or unfinished, "

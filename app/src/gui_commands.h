@@ -25,6 +25,8 @@ inline constexpr GuiCommand kGuiCommands[] = {
 // palpate-gui's hidden command that writes a study report's Fig. 7 plots (`palpate study report`
 // runs it).
 inline constexpr const char* kStudyPlotsCommand = "study-plots";
+// Likewise for `palpate study sweep-report`'s plots.
+inline constexpr const char* kSweepPlotsCommand = "sweep-plots";
 
 inline const char* guiCommandDescription(const char* name) {
   for (const GuiCommand& c : kGuiCommands) {

@@ -14,7 +14,9 @@
 #include "palpate/study/external/external_backend.h"
 #include "palpate/study/session_store.h"
 #include "palpate/study/sim/simulation_backends.h"
+#include "palpate/study/sweep_report.h"
 #include "palpate/widgets/study_results.h"
+#include "palpate/widgets/sweep_plots.h"
 
 namespace palpate::app {
 namespace {
@@ -39,6 +41,25 @@ const RegisterCommand kRegisterStudyPlots(kStudyPlotsCommand, [](CLI::App& paren
     so.read_only = true;
     const study::SessionStore store(o->store, so);
     std::cout << widgets::writeStudyPlots(store, o->out, o->analysis).size() << "\n";
+  });
+});
+
+struct SweepPlotsOptions {
+  std::string dir;
+  std::string out;
+};
+
+// The sweep report's plots: the report is computed again from the sweep folder (the same bytes
+// as the headless run's tables) and its plot data drawn. Prints the number of plot files.
+const RegisterCommand kRegisterSweepPlots(kSweepPlotsCommand, [](CLI::App& parent) {
+  auto o = std::make_shared<SweepPlotsOptions>();
+  CLI::App* cmd = parent.add_subcommand(kSweepPlotsCommand, "Plots of a sweep report");
+  cmd->group("");  // run by `palpate study sweep-report`, not listed
+  cmd->add_option("--dir", o->dir, "Sweep folder")->required();
+  cmd->add_option("--out", o->out, "Report folder")->required();
+  cmd->callback([o] {
+    const study::SweepReport r = study::writeSweepReport(o->dir, o->out);
+    std::cout << widgets::writeSweepPlots(r.plots, o->out).size() << "\n";
   });
 });
 
