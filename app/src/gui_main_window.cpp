@@ -13,6 +13,7 @@
 #include <QMenuBar>
 #include <QPainter>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -84,10 +85,18 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   subject_panel_ = new widgets::SubjectPanel(selection_, this);
   layer_panel_ = new widgets::LayerPanel(view_, this);
   comparison_ = new widgets::ComparisonPanel(this);
-  // The subject's panel: fixed width, never closed, moved or floated (the subject uses it).
+  // The subject's panel: fixed width, never closed, moved or floated (the subject uses it). It
+  // scrolls only when the window is lower than the panel (operator mode with the comparison open).
+  auto* subject_scroll = new QScrollArea(this);
+  subject_scroll->setWidget(subject_panel_);
+  subject_scroll->setWidgetResizable(true);
+  subject_scroll->setFrameShape(QFrame::NoFrame);
+  subject_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  subject_scroll->setFixedWidth(subject_panel_->minimumWidth() +
+                                subject_scroll->verticalScrollBar()->sizeHint().width());
   subject_dock_ = new QDockWidget("Your task", this);
   subject_dock_->setObjectName("Your task");
-  subject_dock_->setWidget(subject_panel_);
+  subject_dock_->setWidget(subject_scroll);
   subject_dock_->setFeatures(QDockWidget::NoDockWidgetFeatures);
   addDockWidget(Qt::RightDockWidgetArea, subject_dock_);
   layer_dock_ = operatorDock(this, "Layers", layer_panel_, Qt::LeftDockWidgetArea);

@@ -235,6 +235,8 @@ void MainWindow::refreshResults() {
         operator_docks_[comparison_dock_] = true;
       } else {
         comparison_dock_->setVisible(true);
+        // The 3D view keeps most of the height; the operator drags the divider for more.
+        resizeDocks({comparison_dock_}, {250}, Qt::Vertical);
       }
     }
   } catch (const Error& e) {

@@ -131,7 +131,8 @@ left out of human analyses unless asked).
   the number the subject had to pick), capture_attempt, seed, the current cloud file (relative
   to the store) with its FNV-1a 64 checksum and point count, protocol_deviation (empty, or when
   the operator took the view from the subject during the selection and handed it back; the
-  events subject_left / subject_returned in events.csv).
+  pause and resume events in events.csv whose payload has "deviation": "subject_mode_left" /
+  "subject_mode_returned").
 - grasps.csv: one row per grasp per set: set = pool (every pool grasp, rank -1) or the
   algorithm / random / top_ranked / human selections (rank = order in the set); pad_coverage =
   the fraction of the pad area facing object points at the planned pose.

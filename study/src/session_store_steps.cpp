@@ -601,9 +601,13 @@ void SessionStore::recordSubjectModeChange(std::int64_t trial_id, bool left, int
                 toString(t.step) + ", " + toString(t.status) +
                 "); leaving subject mode is recorded only during a selection");
   }
-  const char* kind = left ? "subject_left" : "subject_returned";
-  inTransaction(*db_, databasePath(dir_), std::string("recording '") + kind + "'",
-                [&] { insertEvent(trial_id, kind, -1, {{"picks", picks}}); });
+  // A pause / resume of the selection (the trial's status stays active): kinds the schema has,
+  // told apart from the trial's own pauses by the payload's "deviation".
+  const char* deviation = left ? "subject_mode_left" : "subject_mode_returned";
+  inTransaction(*db_, databasePath(dir_), std::string("recording '") + deviation + "'", [&] {
+    insertEvent(trial_id, left ? "pause" : "resume", -1,
+                {{"deviation", deviation}, {"picks", picks}});
+  });
 }
 
 std::optional<StoredCapture> SessionStore::currentCapture(std::int64_t trial_id) const {

@@ -87,27 +87,29 @@ std::vector<ProtocolDeviation> protocolDeviations(const SessionStore& store,
                                                   std::int64_t trial_id) {
   const SqlTable t = detail::StoreSql::query(
       store,
-      "SELECT trial_id, kind, wall_time, payload_json FROM events WHERE kind IN ('subject_left', "
-      "'subject_returned') AND (" +
+      "SELECT trial_id, wall_time, payload_json FROM events WHERE kind IN ('pause', 'resume') "
+      "AND (" +
           std::to_string(trial_id) + " = 0 OR trial_id = " + std::to_string(trial_id) +
           ") ORDER BY id");
   std::vector<ProtocolDeviation> out;
   for (const auto& row : t.rows) {
     const std::int64_t trial = detail::sqlInteger(row[0], 0);
-    const std::string kind = detail::sqlText(row[1]);
-    if (kind == "subject_left") {
+    const auto payload = nlohmann::json::parse(detail::sqlText(row[2]), nullptr, false);
+    if (!payload.is_object() || !payload.contains("deviation")) continue;  // the trial's own
+    const std::string kind = payload.value("deviation", "");
+    if (kind == "subject_mode_left") {
       ProtocolDeviation d;
       d.trial_id = trial;
-      d.left_at = detail::sqlText(row[2]);
-      const auto payload = nlohmann::json::parse(detail::sqlText(row[3]), nullptr, false);
-      if (payload.is_object()) d.picks_at_leave = payload.value("picks", 0);
+      d.left_at = detail::sqlText(row[1]);
+      d.picks_at_leave = payload.value("picks", 0);
       out.push_back(d);
       continue;
     }
+    if (kind != "subject_mode_returned") continue;
     // Handed back: closes this trial's latest open deviation.
     for (auto it = out.rbegin(); it != out.rend(); ++it) {
       if (it->trial_id == trial && it->returned_at.empty()) {
-        it->returned_at = detail::sqlText(row[2]);
+        it->returned_at = detail::sqlText(row[1]);
         break;
       }
     }

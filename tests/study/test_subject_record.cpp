@@ -137,11 +137,16 @@ TEST_F(SubjectRecord, LeavingSubjectModeIsAFlaggedDeviationWithItsTimes) {
 
   exportStudy(*store_, dir_ / "export");
   const CsvTable trials = readCsv(dir_ / "export/trials.csv");
-  ASSERT_EQ(trials.rows.size(), 1u);
+  ASSERT_EQ(trials.rows.size(), 6u);  // the first row is trial id_; the others are clean
   const std::string flag = trials.rows[0][trials.column("protocol_deviation")];
   EXPECT_THAT(flag, HasSubstr("subject mode left during the selection at " + d[0].left_at));
   EXPECT_THAT(flag, HasSubstr("handed back at " + d[0].returned_at));
-  const auto json = testing::readJsonFile(dir_ / "export/study.json");
+  for (std::size_t r = 1; r < trials.rows.size(); ++r) {
+    EXPECT_EQ(trials.rows[r][trials.column("protocol_deviation")], "") << r;
+  }
+  // The trial's status is untouched by the pause / resume events that record it.
+  EXPECT_EQ(store_->trial(id_).status, TrialStatus::kActive);
+  const auto json = palpate::testing::readJsonFile(dir_ / "export/study.json");
   ASSERT_EQ(json["trials"][0]["protocol_deviations"].size(), 1u);
   EXPECT_EQ(json["trials"][0]["protocol_deviations"][0]["left_at"], d[0].left_at);
 

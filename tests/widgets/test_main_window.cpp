@@ -4,10 +4,12 @@
 // hides the unfinished picks, returns the subject to their exact state and is flagged in the
 // export; a selection resumed after a restart has its undo / redo history back.
 
+#include <QAction>
 #include <QApplication>
 #include <QCheckBox>
 #include <QDockWidget>
 #include <QLabel>
+#include <QLayout>
 #include <QListWidget>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -94,9 +96,14 @@ void handToSubject(MainWindow& w) {
   ASSERT_TRUE(w.subjectMode());
 }
 
-std::vector<std::string> eventKinds(study::SessionStore& store, const std::string& kind) {
+// The store's protocol-deviation events of one kind ("subject_mode_left" | "..._returned").
+std::vector<std::string> eventKinds(study::SessionStore& store, const std::string& deviation) {
   std::vector<std::string> out;
-  for (const auto& e : store.events(kind)) out.push_back(e.kind);
+  for (const char* kind : {"pause", "resume"}) {
+    for (const auto& e : store.events(kind)) {
+      if (e.payload.value("deviation", "") == deviation) out.push_back(e.kind);
+    }
+  }
   return out;
 }
 
@@ -164,14 +171,14 @@ TEST(MainWindow, LeavingSubjectModeDuringASelectionIsConfirmedRecordedAndFlagged
   ASSERT_EQ(asked.size(), 1);
   EXPECT_TRUE(asked[0].contains(QString("2 of %1 picked").arg(s->target())))
       << asked[0].toStdString();
-  EXPECT_TRUE(eventKinds(w.study()->store(), "subject_left").empty());
+  EXPECT_TRUE(eventKinds(w.study()->store(), "subject_mode_left").empty());
   EXPECT_FALSE(w.view()->overlayVisible(widgets::Overlay::kAlgorithmPicks));
 
   // Confirmed: recorded; the operator sees neither the picks nor the pick list nor the events.
   w.setLeaveConfirmation([](const QString&) { return true; });
   EXPECT_TRUE(w.setSubjectMode(false));
   EXPECT_FALSE(w.subjectMode());
-  EXPECT_EQ(eventKinds(w.study()->store(), "subject_left").size(), 1u);
+  EXPECT_EQ(eventKinds(w.study()->store(), "subject_mode_left").size(), 1u);
   EXPECT_FALSE(w.view()->overlayVisible(widgets::Overlay::kSubjectPicks));
   EXPECT_FALSE(w.subjectPanel()->isVisible());
   EXPECT_FALSE(w.eventLog()->isVisible());
@@ -187,7 +194,7 @@ TEST(MainWindow, LeavingSubjectModeDuringASelectionIsConfirmedRecordedAndFlagged
   EXPECT_TRUE(w.view()->cameraPose().approx(subject_camera));
   EXPECT_TRUE(w.view()->overlayVisible(widgets::Overlay::kSubjectPicks));
   EXPECT_EQ(w.view()->size(), view_size);
-  EXPECT_EQ(eventKinds(w.study()->store(), "subject_returned").size(), 1u);
+  EXPECT_EQ(eventKinds(w.study()->store(), "subject_mode_returned").size(), 1u);
 
   // Flagged in the export, with both times.
   const std::int64_t trial = w.study()->trials().at(0).id;

@@ -19,7 +19,7 @@ namespace palpate::widgets {
 
 namespace {
 constexpr int kPanelWidth = 300;  // fixed: the 3D view beside it never changes width
-constexpr int kListHeight = 210;  // about 7 rows, then it scrolls
+constexpr int kListHeight = 150;  // about 5 rows, then it scrolls
 
 // A label whose height is `lines` lines of its font whatever its text.
 QLabel* fixedLabel(QWidget* parent, int lines, const char* name) {
@@ -39,13 +39,14 @@ SubjectPanel::SubjectPanel(SubjectSelection* selection, QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   instructions_ = new QLabel(
       "<b>Choose the grasps you think will feel the most about this object.</b><br>"
-      "Each grey mark is a grasp the robot can execute: its two dots are where the tactile "
-      "fingers squeeze the object, the short stem shows where the hand comes from.<br>"
-      "Point at a mark to see the whole gripper, click to pick it (green), click again to unpick. "
-      "Where marks crowd, Tab / Shift+Tab steps through those under the cursor and Space picks. "
-      "Z undoes. Drag to rotate, right-drag or wheel to zoom, middle-drag to pan.",
+      "Each grey mark is a grasp the robot can execute: two dots where the fingers squeeze, a "
+      "short stem where the hand comes from. Click a mark to pick it (green), again to unpick; "
+      "where marks crowd, Tab / Shift+Tab and Space. Drag to rotate, wheel to zoom, middle-drag "
+      "to pan; Z undoes.",
       this);
   instructions_->setWordWrap(true);
+  // Its full height always: a squeezed label would hide the end of the instructions.
+  instructions_->setMinimumHeight(instructions_->heightForWidth(kPanelWidth - 24));
   count_ = new QLabel(this);
   count_->setObjectName("countLabel");
   QFont big = count_->font();

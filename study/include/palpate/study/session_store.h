@@ -208,10 +208,11 @@ class SessionStore {
   void skipTrial(std::int64_t trial_id, const std::string& reason);
   // A device fault outside a probe (the probe's own faults are recorded by commitProbe).
   void recordFault(std::int64_t trial_id, const std::string& fault);
-  // The operator took the view back from the subject during the selection (left = true, event
-  // "subject_left") or handed it back ("subject_returned"), with the subject's pick count then: a
-  // protocol deviation (subject_record.h). Throws palpate::Error unless the trial waits for the
-  // subject.
+  // The operator took the view back from the subject during the selection (left = true) or handed
+  // it back, with the subject's pick count then: a protocol deviation (subject_record.h), stored
+  // as a "pause" / "resume" event whose payload's "deviation" is "subject_mode_left" /
+  // "subject_mode_returned" (the trial's status does not change). Throws palpate::Error unless
+  // the trial waits for the subject.
   void recordSubjectModeChange(std::int64_t trial_id, bool left, int picks);
 
   // ---- reads of the current (non-superseded) attempt ----

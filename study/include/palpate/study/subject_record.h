@@ -45,8 +45,9 @@ SubjectHistory subjectHistory(const SessionStore& store, std::int64_t trial_id);
 // The grasp the next undo reverts (the last of `done`), -1 when there is nothing to undo.
 int undoTarget(const SessionStore& store, std::int64_t trial_id);
 
-// The operator left subject mode while the subject was picking (event "subject_left") and, when
-// they handed it back, "subject_returned". Times are the events' wall-clock times (UTC, ISO 8601).
+// The operator left subject mode while the subject was picking and, when they handed it back,
+// returned it (SessionStore::recordSubjectModeChange: "pause" / "resume" events with a
+// "deviation" payload). Times are the events' wall-clock times (UTC, ISO 8601).
 struct ProtocolDeviation {
   std::int64_t trial_id = 0;
   std::string left_at;

@@ -51,7 +51,7 @@ class PadView : public QWidget {
   void paintEvent(QPaintEvent* event) override;
 
  private:
-  static constexpr int kMinWidth = 270, kMinHeight = 200;
+  static constexpr int kMinWidth = 290, kMinHeight = 220;
   struct Layout {
     double caption_h = 0, label_y = 0, image_y = 0, cell = 1, scale_y = 0;
   };
