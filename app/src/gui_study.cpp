@@ -65,6 +65,7 @@ void MainWindow::openStudy() {
     tabifyDockWidget(operator_dock_, layer_dock_);
     tabifyDockWidget(operator_dock_, inspector_dock_);
     if (view_menu_) view_menu_->addAction(operator_dock_->toggleViewAction());
+    resizeDocks({operator_dock_}, {430}, Qt::Horizontal);  // the navigator's columns legible
     QTimer::singleShot(0, operator_dock_, &QWidget::raise);  // once the tabs exist
 
     connect(operator_panel_, &widgets::OperatorPanel::trialChosen, this, [this](qint64 id) {
