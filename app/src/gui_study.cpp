@@ -65,6 +65,7 @@ void MainWindow::openStudy() {
     tabifyDockWidget(operator_dock_, layer_dock_);
     tabifyDockWidget(operator_dock_, inspector_dock_);
     if (view_menu_) view_menu_->addAction(operator_dock_->toggleViewAction());
+    resizeDocks({operator_dock_}, {430}, Qt::Horizontal);  // the navigator's columns legible
     QTimer::singleShot(0, operator_dock_, &QWidget::raise);  // once the tabs exist
 
     connect(operator_panel_, &widgets::OperatorPanel::trialChosen, this, [this](qint64 id) {
@@ -235,6 +236,8 @@ void MainWindow::refreshResults() {
         operator_docks_[comparison_dock_] = true;
       } else {
         comparison_dock_->setVisible(true);
+        // The 3D view keeps most of the height; the operator drags the divider for more.
+        resizeDocks({comparison_dock_}, {250}, Qt::Vertical);
       }
     }
   } catch (const Error& e) {
