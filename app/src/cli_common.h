@@ -7,6 +7,7 @@
 
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/selection.h"
 #include "palpate/core/types.h"
 

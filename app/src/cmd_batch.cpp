@@ -35,9 +35,11 @@
 #include "method_flags.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/grasp_pool_io.h"
 #include "palpate/core/hand_geometry.h"
 #include "palpate/core/pipeline.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/version.h"
 
 namespace palpate::app {
@@ -186,33 +188,6 @@ std::string fileBytes(const std::string& path, const std::string& what) {
   return ss.str();
 }
 
-// Writes `text` to path.tmp, flushes it to disk and renames it over `path`: a reader (or a later
-// run after a crash) sees the old file or the whole new one, never a torn one.
-void writeFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      throw Error("cannot write '" + tmp.string() + "': " + why);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  const std::string why = synced ? "" : std::strerror(errno);
-  ::close(fd);
-  if (!synced) throw Error("cannot flush '" + tmp.string() + "': " + why);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec)
-    throw Error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
-}
-
 // Everything that changes the outputs, as stored in done.json and hashed for the skip test.
 json paramsJson(const BatchOptions& o) {
   json p = {{"done_format", kDoneFormat},
@@ -253,13 +228,15 @@ json paramsJson(const BatchOptions& o) {
 }
 
 json readJsonOrNull(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;  // a torn or hand-edited marker: treat as not done
+  // A marker is a few hundred bytes; anything but a small regular file is not one.
+  RegularFileRead file = readRegularFile(path.string(), 1u << 20);
+  if (!file.bytes) return nullptr;
+  JsonText parsed = parseJsonText(*file.bytes);
+  if (parsed.refused_shape) {
+    throw Error("the batch marker '" + path.string() + "' " + parsed.problem +
+                "; it is not one Palpate wrote: delete it and run the batch again");
   }
+  return parsed.value;  // null for a torn or hand-edited marker: treat as not done
 }
 
 // The outputs a done.json vouches for, with their FNV-1a 64 hashes ("" for a missing file).
@@ -357,6 +334,12 @@ void processCloud(const BatchOptions& o, const Item& item, const FileStamp& stam
   }
   if (!result.selection) {
     stage = "selection";
+    // The saliency map was computed here: say what it found, not that it is missing.
+    if (poses.empty()) {
+      throw Error("the saliency map of this cloud (" + std::to_string(r.points) +
+                  " points) gives no tactile pose, so there is nothing to select; check that it "
+                  "is one object's cloud in metres ('palpate saliency' shows the map)");
+    }
     checkSelectionInputs(poses, pool, method.selection);  // throws what is missing
   }
   const Selection& sel = *result.selection;
@@ -391,7 +374,8 @@ void processCloud(const BatchOptions& o, const Item& item, const FileStamp& stam
                       {{"saliency_and_poses", r.saliency_ms},
                        {"pool", r.pool_ms},
                        {"selection", r.selection_ms}}}};
-  writeFileAtomically(item.out_dir / "done.json", done.dump(2) + "\n");
+  // Atomic (safe_files.h): a later run after a crash sees the old marker or the whole new one.
+  writeTextAtomically((item.out_dir / "done.json").string(), done.dump(2) + "\n");
 }
 
 std::string clockText(double seconds) {
@@ -497,7 +481,7 @@ void runBatch(const BatchOptions& o) {
                         {"software_version", kVersion}};
       try {
         ensureDirectory(item.out_dir.string());
-        writeFileAtomically(item.out_dir / "error.json", err.dump(2) + "\n");
+        writeTextAtomically((item.out_dir / "error.json").string(), err.dump(2) + "\n");
       } catch (const Error& write_error) {
         r.error +=
             std::string(" (and error.json could not be written: ") + write_error.what() + ")";

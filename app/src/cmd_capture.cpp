@@ -59,6 +59,7 @@ void runCapture(const CaptureOptions& o) {
     p.base_from_camera = loadPose(o.arm_pose) * loadPose(o.wrist);
   }
   p.validate();
+  checkWritableFolder(o.out, "output");  // before the camera connects
 
   hw::KinovaCamera camera(p, hw::makeSteadyClock());
   hw::Status s = camera.bringUp();

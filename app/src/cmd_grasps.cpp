@@ -21,6 +21,7 @@
 #include "palpate/core/hand_geometry.h"
 #include "palpate/core/pad_footprint.h"
 #include "palpate/core/pipeline.h"
+#include "palpate/core/safe_files.h"
 
 namespace palpate::app {
 namespace {
@@ -75,17 +76,18 @@ void writeGripperPly(const std::string& path, const GraspPool& pool, const HandG
       }
     }
   }
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "ply\nformat ascii 1.0\ncomment palpate grasp pool: gripper boxes per grasp, metres, "
          "base frame\nelement vertex "
       << nv << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
       << "element edge " << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n"
       << vertices.str() << edges.str();
-  if (!out) throw Error("cannot write '" + path + "' (disk full or no permission?)");
+  writeTextAtomically(path, out.str());
 }
 
 void runGrasps(const GraspsOptions& o) {
+  checkWritableFolder(o.out, "output");  // before any work: an unwritable folder is said first
   LoadOptions load;
   load.units = unitsFromString(o.units);
   const LoadedCloud loaded = loadCloud(o.input, load);

@@ -17,6 +17,7 @@
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/pipeline.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/saliency.h"
 #include "palpate/core/scene.h"
 #include "palpate/core/tactile_poses.h"
@@ -49,14 +50,14 @@ struct PlyVertex {
 };
 
 template <typename T>
-void put(std::ofstream& out, T v) {
+void put(std::ostream& out, T v) {
   out.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
 void writePly(const std::string& path, const std::vector<PlyVertex>& vertices, bool with_saliency,
               const std::vector<std::pair<int, int>>& edges = {},
               const std::vector<Rgb>& edge_colors = {}) {
-  std::ofstream out(path, std::ios::binary);
+  std::ostringstream out(std::ios::binary);
   out << "ply\nformat binary_little_endian 1.0\ncomment palpate saliency\n"
       << "element vertex " << vertices.size() << "\n"
       << "property float x\nproperty float y\nproperty float z\n"
@@ -87,7 +88,7 @@ void writePly(const std::string& path, const std::vector<PlyVertex>& vertices, b
     put(out, edge_colors[e].g);
     put(out, edge_colors[e].b);
   }
-  if (!out) throw Error("cannot write '" + path + "' (disk full or no permission?)");
+  writeTextAtomically(path, out.str());
 }
 
 Rgb label(int l) {

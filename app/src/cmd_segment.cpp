@@ -42,6 +42,7 @@ struct SegmentRow {
 SegmentRow segmentOne(const SegmentOptions& o, const std::string& input, const std::string& out,
                       bool print) {
   const auto t0 = std::chrono::steady_clock::now();
+  checkWritableFolder(out, "output");  // before any work: an unwritable folder is said first
   LoadOptions load;
   load.units = unitsFromString(o.units);
   const LoadedCloud loaded = loadCloud(input, load);

@@ -81,6 +81,21 @@ std::unique_ptr<TrialBackend> makeBackend(const StudyOptions& o, const StudyDefi
   return makeTrialBackend(o.backend.empty() ? std::string(toString(def.backend)) : o.backend, def);
 }
 
+// Everything a run is given, checked before the first write to a store (a refused run leaves no
+// store and no session behind): backend_params, the participant spec and the --only participant.
+void checkRunInputs(const StudyOptions& o, const StudyDefinition& def) {
+  checkBackendParams(def);
+  if (!o.participant.empty()) checkScriptedSpec(o.participant);
+  if (o.only.empty()) return;
+  std::string ids;
+  for (const auto& p : def.participants) {
+    if (p.id == o.only) return;
+    ids += (ids.empty() ? "" : ", ") + p.id;
+  }
+  throw Error("--only " + o.only + ": no such participant in '" + o.study +
+              "' (participants: " + ids + "); nothing was run");
+}
+
 void runOrResume(const StudyOptions& o, bool resume) {
   // Ctrl-C / SIGTERM: pause at the next safe point (between steps and subject actions).
   std::signal(SIGINT, onSignal);
@@ -98,6 +113,7 @@ void runOrResume(const StudyOptions& o, bool resume) {
       }
     }
   }
+  checkRunInputs(o, def);
   auto backend = makeBackend(o, def);
   if (!SessionStore::exists(dir)) {
     if (resume) {
@@ -144,6 +160,7 @@ void runOrResume(const StudyOptions& o, bool resume) {
 
 void runNew(const StudyOptions& o) {
   const StudyDefinition def = loadStudyDefinition(o.study);
+  checkBackendParams(def);
   const std::string dir = storeDir(o);
   SessionStore::create(dir, def);
   const std::size_t n = def.objects.size() * def.trials_per_object * def.participants.size();
@@ -312,11 +329,13 @@ void runImportProbes(const StudyOptions& o) {
   ProtocolEngine engine(
       store, *backend,
       {"palpate study import-probes " + o.study + " --trial " + o.trial_ref + " " + o.probes_dir});
+  const std::size_t before = store.probes(id).size();
   engine.begin(id, "", "");  // resumes a paused trial; an active one goes on
   const TrialStep step = engine.advance(id);
-  std::cout << "imported " << store.probes(id).size() << " probe(s) of trial " << id << " ("
-            << it->participant << ", " << it->object << ", trial " << it->trial_index + 1
-            << "); the trial is at step " << toString(step)
+  const std::size_t after = store.probes(id).size();
+  std::cout << "imported " << after - before << " new probe(s) (" << after
+            << " stored in all) of trial " << id << " (" << it->participant << ", " << it->object
+            << ", trial " << it->trial_index + 1 << "); the trial is at step " << toString(step)
             << "; continue with 'palpate study resume --backend external'\n";
 }
 

@@ -1,5 +1,6 @@
 #include "method_flags.h"
 
+#include <cctype>
 #include <map>
 #include <string>
 #include <type_traits>
@@ -96,7 +97,23 @@ CLI::Option* addSegmentationFlag(CLI::App* cmd, ScenePrep::Segmentation& mode) {
                    "How clusters become objects. convexity: each cluster is cut into its convex "
                    "parts, so objects in contact come apart; euclidean: one object per cluster "
                    "(docs/method.md, Preprocessing)")
-      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
+      // The mode's name to its value, with a message that names the modes (CLI11's own checked
+      // transformer says "Check magic value in {...} FAILED").
+      ->transform(CLI::Validator(
+          [names](std::string& value) -> std::string {
+            std::string lower = value;
+            for (char& ch : lower)
+              ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+            const auto it = names.find(lower);
+            if (it == names.end()) {
+              return "'" + value +
+                     "' is not a segmentation mode; use convexity (objects in contact come "
+                     "apart) or euclidean (one object per cluster)";
+            }
+            value = std::to_string(static_cast<int>(it->second));
+            return "";
+          },
+          "convexity|euclidean"))
       ->default_str(segmentationName(ScenePrep{}.segmentation));
 }
 

@@ -127,10 +127,23 @@ void validateIntrinsics(const CameraIntrinsics& k, const std::string& what) {
         "give the image width in pixels (> 0)");
   check(k.height > 0 && k.height <= 100000, what, "height", std::to_string(k.height),
         "give the image height in pixels (> 0)");
-  check(std::isfinite(k.fx) && k.fx > 0, what, "fx", num(k.fx), "a focal length is > 0 px");
-  check(std::isfinite(k.fy) && k.fy > 0, what, "fy", num(k.fy), "a focal length is > 0 px");
-  check(std::isfinite(k.cx), what, "cx", num(k.cx), "the principal point is a finite pixel");
-  check(std::isfinite(k.cy), what, "cy", num(k.cy), "the principal point is a finite pixel");
+  // A focal length (px) fits the image it belongs to: between 1/20 and 20 times the image's
+  // larger side (a field of view of about 3 to 170 degrees); fx and fy within a factor 2 of each
+  // other (near-square pixels); the principal point inside the image.
+  const double side = std::max(k.width, k.height);
+  const std::string focal = "a focal length of a " + std::to_string(k.width) + " x " +
+                            std::to_string(k.height) + " image is in [" + num(side / 20) + ", " +
+                            num(side * 20) + "] px (a field of view of about 3 to 170 degrees)";
+  check(std::isfinite(k.fx) && k.fx >= side / 20 && k.fx <= side * 20, what, "fx", num(k.fx),
+        focal);
+  check(std::isfinite(k.fy) && k.fy >= side / 20 && k.fy <= side * 20, what, "fy", num(k.fy),
+        focal);
+  check(k.fy <= 2 * k.fx && k.fx <= 2 * k.fy, what, "fy", num(k.fy),
+        "fx and fy differ by less than a factor 2 (fx = " + num(k.fx) + ")");
+  check(std::isfinite(k.cx) && k.cx >= 0 && k.cx <= k.width, what, "cx", num(k.cx),
+        "the principal point lies inside the image: cx in [0, " + std::to_string(k.width) + "]");
+  check(std::isfinite(k.cy) && k.cy >= 0 && k.cy <= k.height, what, "cy", num(k.cy),
+        "the principal point lies inside the image: cy in [0, " + std::to_string(k.height) + "]");
   for (std::size_t i = 0; i < k.distortion.size(); ++i) {
     const double d = k.distortion[i];
     check(std::isfinite(d) && std::abs(d) <= 10, what, "distortion[" + std::to_string(i) + "]",
@@ -251,14 +264,7 @@ json cameraFileJson(const CameraFile& f) {
 void writeCameraFile(const std::string& path, const CameraFile& file) {
   validateCalibration(file.calibration, "camera file '" + path + "'");
   if (file.base_from_camera) validatePose(*file.base_from_camera, "camera file base_from_camera");
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  writeJsonFile(tmp, cameraFileJson(file));
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error("cannot write the camera file '" + path + "': " + ec.message());
-  }
+  writeJsonFile(path, cameraFileJson(file));  // atomic: a temporary file renamed
 }
 
 CameraFile cameraFileFromJson(const json& j, const std::string& what) {

@@ -272,6 +272,13 @@ FileSummary checkPcd(const std::string& path, std::ifstream& in, std::uintmax_t 
       fail(path, "truncated: " + std::to_string(rows) + " data rows, POINTS says " +
                      std::to_string(s.points));
     }
+    if (rows > s.points) {
+      // PCL reads POINTS rows and drops the rest without a word.
+      fail(path, std::to_string(rows) + " ascii data rows, but POINTS says " +
+                     std::to_string(s.points) +
+                     "; the header does not describe the data: set POINTS (and WIDTH x HEIGHT) "
+                     "to the number of rows, or re-export the cloud");
+    }
   }
   return s;
 }
@@ -290,13 +297,40 @@ std::size_t plyTypeSize(const std::string& path, const std::string& type) {
   fail(path, "unknown PLY property type '" + type + "'");
 }
 
+// The vertex rows of an ascii PLY whose first element is its vertices: each must be one number per
+// vertex property (PCL's reader turns text rows into zeros, then "empty capture?").
+void checkAsciiPlyVertices(const std::string& path, std::ifstream& in, const FileSummary& s,
+                           std::size_t header_lines) {
+  std::string line;
+  std::size_t rows = 0, line_no = header_lines;
+  constexpr std::size_t kMaxRowBytes = 1 << 20;
+  while (rows < s.points && boundedLine(in, line, kMaxRowBytes)) {
+    ++line_no;
+    const auto tok = split(line);
+    if (tok.empty()) continue;
+    if (tok.size() != s.fields.size() ||
+        std::find_if_not(tok.begin(), tok.end(), isNumber) != tok.end()) {
+      fail(path, "ascii PLY vertex row " + std::to_string(rows + 1) + " (line " +
+                     std::to_string(line_no) + ") is not " + std::to_string(s.fields.size()) +
+                     " numbers, one per vertex property (" + std::to_string(tok.size()) +
+                     " values); the data is not this header's: re-export the cloud");
+    }
+    ++rows;
+  }
+  if (rows < s.points) {
+    fail(path, "truncated: " + std::to_string(rows) + " ascii vertex rows, the header says " +
+                   std::to_string(s.points));
+  }
+}
+
 FileSummary checkPly(const std::string& path, std::ifstream& in, std::uintmax_t file_size) {
   FileSummary s;
   s.kind = FileKind::kPly;
-  std::string line, element;
-  std::size_t vertex_bytes = 0, face_min_bytes = 0, header_bytes = 0;
+  std::string line, element, first_element;
+  std::size_t vertex_bytes = 0, face_min_bytes = 0, header_bytes = 0, header_lines = 0;
   bool ended = false;
   while (boundedLine(in, line, kMaxHeaderBytes + 1)) {
+    ++header_lines;
     header_bytes += line.size() + 1;
     if (header_bytes > kMaxHeaderBytes) fail(path, "PLY header has no end_header line");
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -307,6 +341,7 @@ FileSummary checkPly(const std::string& path, std::ifstream& in, std::uintmax_t 
     } else if (tok[0] == "element") {
       if (tok.size() < 3) fail(path, "PLY element line needs a name and a count: '" + line + "'");
       element = tok[1];
+      if (first_element.empty()) first_element = element;
       const std::size_t n = toSize(path, tok[2], "element " + element);
       if (element == "vertex") s.points = n;
       if (element == "face") s.faces = n;
@@ -359,6 +394,8 @@ FileSummary checkPly(const std::string& path, std::ifstream& in, std::uintmax_t 
                      std::to_string(expected) + " expected for " + std::to_string(s.points) +
                      " vertices and " + std::to_string(s.faces) + " faces");
     }
+  } else if (first_element == "vertex") {
+    checkAsciiPlyVertices(path, in, s, header_lines);
   }
   return s;
 }

@@ -1,7 +1,9 @@
 #include "palpate/core/cloud_io.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -17,6 +19,7 @@
 
 #include "cloud_file_check.h"
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/system_limits.h"
 
 namespace fs = std::filesystem;
@@ -350,20 +353,22 @@ void saveCloud(const std::string& path, const Cloud& cloud) {
     throw Error("cannot write '" + path + "': the folder " + parent.string() + " does not exist");
   }
   if (cloud.empty()) throw Error("cannot write '" + path + "': the cloud is empty");
-  QuietPcl quiet;
-  int rc = -1;
-  try {
-    if (ext == ".pcd") {
-      rc = pcl::io::savePCDFileBinaryCompressed(path, cloud);
-    } else if (ext == ".ply") {
-      rc = pcl::io::savePLYFileBinary(path, cloud);
-    } else {
-      throw Error("cannot write '" + path + "': use the extension .pcd or .ply");
-    }
-  } catch (const pcl::PCLException& e) {
-    throw Error("cannot write '" + path + "': " + e.what());
+  if (ext != ".pcd" && ext != ".ply") {
+    throw Error("cannot write '" + path + "': use the extension .pcd or .ply");
   }
-  if (rc < 0) throw Error("cannot write '" + path + "' (disk full or no permission?)");
+  QuietPcl quiet;
+  // PCL's writers leave a partial (or 0-byte) file when they fail: write a temporary one.
+  writeFileAtomically(path, [&](const std::string& tmp) {
+    int rc = -1;
+    errno = 0;
+    try {
+      rc = ext == ".pcd" ? pcl::io::savePCDFileBinaryCompressed(tmp, cloud)
+                         : pcl::io::savePLYFileBinary(tmp, cloud);
+    } catch (const pcl::PCLException& e) {
+      throw Error(e.what());
+    }
+    if (rc < 0) throw Error(errno ? std::strerror(errno) : "the PCL writer failed");
+  });
 }
 
 }  // namespace palpate

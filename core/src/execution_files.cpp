@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 
 namespace palpate {
 
@@ -74,24 +75,30 @@ Pose poseFrom(const json& j, const std::string& file, const std::string& field) 
   return p;
 }
 
-// nullopt when the file is not (complete) JSON: `error` says why.
+// nullopt when the file is not (complete) JSON: `error` says why. Nesting too deep or a key given
+// twice is never "not yet complete": it throws (json_files.cpp parseJsonText).
 std::optional<json> tryParseFile(const std::string& path, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read '" + path + "': no such file or no permission");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    error = e.what();
+  RegularFileRead file = readRegularFile(path, jsonInputBoundBytes());
+  if (!file.bytes) throw Error("cannot read '" + path + "': it " + file.problem);
+  JsonText parsed = parseJsonText(*file.bytes);
+  if (parsed.refused_shape) {
+    throw Error("'" + path + "' " + parsed.problem +
+                "; nothing was imported: write the file again as docs/external_runner.md says");
+  }
+  if (!parsed.problem.empty()) {
+    error = parsed.problem;
     return std::nullopt;
   }
+  return std::move(parsed.value);
 }
 
 json parseFile(const std::string& path) {
   std::string error;
   auto j = tryParseFile(path, error);
   if (!j) {
-    throw Error("'" + path + "' is not JSON, or is cut off (" + error +
-                "); nothing was imported: write the file again in full (docs/external_runner.md)");
+    throw Error("'" + path + "' " + error +
+                ", or is cut off; nothing was imported: write the file again in full "
+                "(docs/external_runner.md)");
   }
   return *j;
 }
@@ -128,16 +135,7 @@ std::uint64_t seedField(const json& j, const std::string& file, const std::strin
 }
 
 void writeAtomically(const std::string& path, const json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw Error("cannot write '" + tmp + "'; check the folder and its permissions");
-    out << j.dump(2) << "\n";
-    if (!out) throw Error("writing '" + tmp + "' failed (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw Error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  writeTextAtomically(path, j.dump(2) + "\n");
 }
 
 }  // namespace

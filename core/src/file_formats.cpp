@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/version.h"
 
 namespace palpate {
@@ -334,8 +335,9 @@ json saliencyRunJson(const SaliencyMap& map, std::size_t tactile_poses, double p
 
 // --- CSV ---------------------------------------------------------------------------------------
 
-std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+std::string csvField(const std::string& raw) {
+  const std::string text = printableText(raw);  // no raw NUL or escape byte in an export
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string q = "\"";
   for (char c : text) {
     if (c == '"') q += '"';

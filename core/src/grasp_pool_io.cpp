@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 
 namespace palpate {
 namespace {
@@ -104,11 +106,7 @@ void checkIds(const std::vector<Grasp>& grasps, const std::vector<std::string>& 
 }
 
 std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot open the grasp pool file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return readInputFile(path, "grasp pool", jsonInputBoundBytes());
 }
 
 std::string number(double v) {
@@ -158,18 +156,11 @@ void saveGraspPoolJson(const std::string& path, const GraspPool& pool) {
                     {"feasible", pool.stats.feasible},
                     {"kept", pool.stats.kept},
                     {"time_ms", pool.stats.time_ms}}}};
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw Error("cannot write the grasp pool file '" + path + "'");
+  writeTextAtomically(path, j.dump(2) + "\n");
 }
 
 GraspPool loadGraspPoolJson(const std::string& path) {
-  json j;
-  try {
-    j = json::parse(readFile(path));
-  } catch (const json::exception& e) {
-    throw Error("grasp pool '" + path + "' is not valid JSON: " + e.what());
-  }
+  const json j = parseJsonOrThrow(readFile(path), "grasp pool", path);
   if (!j.is_object() || !j.contains("grasps") || !j["grasps"].is_array()) {
     throw Error("grasp pool '" + path + "' needs a top-level object with a 'grasps' array");
   }
@@ -315,7 +306,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 }  // namespace
 
 void saveGraspPoolCsv(const std::string& path, const GraspPool& pool) {
-  std::ofstream out(path);
+  std::ostringstream out;
   for (std::size_t i = 0; i < std::size(kColumns); ++i) out << (i ? "," : "") << kColumns[i];
   out << "\n";
   for (const Grasp& g : pool.grasps) {
@@ -331,7 +322,7 @@ void saveGraspPoolCsv(const std::string& path, const GraspPool& pool) {
         << number(g.scores.config_distance) << "," << toString(g.source) << ","
         << number(g.scores.pad_coverage) << "\n";
   }
-  if (!out) throw Error("cannot write the grasp pool file '" + path + "'");
+  writeTextAtomically(path, out.str());
 }
 
 GraspPool loadGraspPoolCsv(const std::string& path) {

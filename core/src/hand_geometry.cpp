@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 
 namespace palpate {
 namespace {
@@ -95,12 +97,9 @@ void HandGeometry::validate() const {
 HandGeometry robotiqHandE() { return HandGeometry{}; }
 
 HandGeometry parseHandGeometry(const std::string& json_text, const std::string& what) {
-  json j;
-  try {
-    j = json::parse(json_text);
-  } catch (const json::exception& e) {
-    throw Error(what + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  JsonText parsed = parseJsonText(json_text);
+  if (!parsed.problem.empty()) throw Error(what + " " + parsed.problem);
+  json j = std::move(parsed.value);
   if (!j.is_object()) throw Error(what + ": expected a JSON object of hand dimensions");
   HandGeometry h;
   static const std::set<std::string> kKnown = {"name",
@@ -164,11 +163,8 @@ HandGeometry parseHandGeometry(const std::string& json_text, const std::string& 
 }
 
 HandGeometry loadHandGeometry(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open the hand geometry file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseHandGeometry(ss.str(), "hand geometry '" + path + "'");
+  return parseHandGeometry(readInputFile(path, "hand geometry", 1u << 20),
+                           "hand geometry '" + path + "'");
 }
 
 std::string handGeometryJson(const HandGeometry& h) {
@@ -193,9 +189,7 @@ std::string handGeometryJson(const HandGeometry& h) {
 }
 
 void saveHandGeometry(const std::string& path, const HandGeometry& hand) {
-  std::ofstream out(path);
-  out << handGeometryJson(hand);
-  if (!out) throw Error("cannot write the hand geometry file '" + path + "'");
+  writeTextAtomically(path, handGeometryJson(hand));
 }
 
 }  // namespace palpate

@@ -89,10 +89,14 @@ struct StudyReader {
   }
 
   double number(const ParamSpec& spec, const json& v) const {
-    if (!v.is_number() || !inRange(spec, v.get<double>())) {
+    // A "none" value (lo_means_none) is written by leaving the key out: in a study file the range
+    // starts above it, and 0 and -3 get the same message.
+    const double lo = spec.lo_means_none ? spec.lo + 1 : spec.lo;
+    if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= spec.hi)) {
       std::ostringstream os;
-      os << name(spec) << " must be a number in " << rangeText(spec) << ", got "
-         << v.dump(-1, ' ', false, json::error_handler_t::replace);
+      os << name(spec) << " must be a " << (spec.lo_means_none ? "whole " : "") << "number in ["
+         << numberText(lo) << ", " << numberText(spec.hi) << "], got " << shown(v);
+      if (spec.lo_means_none) os << "; leave the key out for none (" << spec.help << ")";
       throw Error(os.str());
     }
     return v.get<double>();
@@ -112,11 +116,6 @@ struct StudyReader {
       field = number(spec, *v);
     } else {
       const double d = number(spec, *v);
-      if (spec.lo_means_none && d == spec.lo) {
-        throw Error(name(spec) + " must be a whole number in [" + numberText(spec.lo + 1) + ", " +
-                    numberText(spec.hi) + "], got " + shown(*v) + "; leave the key out for none (" +
-                    spec.help + ")");
-      }
       if (d != std::floor(d)) throw Error(name(spec) + " must be a whole number, got " + shown(*v));
       field = static_cast<T>(d);
     }

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/scene.h"
 
 namespace palpate {
@@ -33,21 +35,18 @@ void validatePose(const Pose& pose, const std::string& what) {
 }
 
 Pose loadPose(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read pose file '" + path + "': no such file or no permission");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
+  // A pose file holds 16 numbers: a megabyte is far more than any comment-laden one needs.
+  const std::string text = readInputFile(path, "pose", 1u << 20);
   std::vector<double> values;
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && (text[first] == '[' || text[first] == '{')) {
     try {
-      auto j = nlohmann::json::parse(text);
+      auto j = parseJsonOrThrow(text, "pose", path);
       if (j.is_object()) {
         j = j.contains("base_from_camera") ? j["base_from_camera"] : j["matrix"];
       }
       values = j.get<std::vector<double>>();
-    } catch (const std::exception& e) {
+    } catch (const nlohmann::json::exception& e) {
       throw Error("pose file '" + path + "': not a JSON array of 16 numbers (" + e.what() + ")");
     }
   } else {

@@ -49,6 +49,25 @@ std::string remedy(const std::string& url) {
 
 }  // namespace
 
+std::string frameFormatProblem(const std::string& url, bool depth, const std::string& format,
+                               bool format_ok, int width, int height, int want_width,
+                               int want_height) {
+  const bool size_ok = width == want_width && height == want_height;
+  if (format_ok && size_ok) return "";
+  std::ostringstream os;
+  os << "frames from " << url << " are " << format << " " << width << " x " << height
+     << ", expected " << (depth ? "GRAY16_LE (Z16)" : "RGB") << " " << want_width << " x "
+     << want_height;
+  if (!format_ok) {
+    os << (depth ? " (the depth stream must carry 16-bit millimetres: check that the URL is the "
+                   "depth stream and that the vision module's depth format is Z16)"
+                 : " (check that the URL is the colour stream)");
+  } else {
+    os << " (set the calibration's image size to the stream's)";
+  }
+  return os.str();
+}
+
 DepthFrame averageDepth(const std::vector<DepthFrame>& frames) {
   if (frames.empty()) throw Error("averageDepth: no depth frame");
   DepthFrame out = frames.back();
@@ -174,14 +193,10 @@ struct KinovaCamera::Streams {
       const GstVideoFormat want = stream.depth ? GST_VIDEO_FORMAT_GRAY16_LE : GST_VIDEO_FORMAT_RGB;
       const int w = stream.depth ? calibration.depth.width : calibration.color.width;
       const int h = stream.depth ? calibration.depth.height : calibration.color.height;
-      if (GST_VIDEO_INFO_FORMAT(&info) != want || GST_VIDEO_INFO_WIDTH(&info) != w ||
-          GST_VIDEO_INFO_HEIGHT(&info) != h) {
-        problem << "frames from " << stream.url << " are "
-                << gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(&info)) << " "
-                << GST_VIDEO_INFO_WIDTH(&info) << " x " << GST_VIDEO_INFO_HEIGHT(&info)
-                << ", expected " << (stream.depth ? "GRAY16_LE (Z16)" : "RGB") << " " << w << " x "
-                << h << " (set the calibration's image size to the stream's)";
-      }
+      problem << frameFormatProblem(
+          stream.url, stream.depth, gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(&info)),
+          GST_VIDEO_INFO_FORMAT(&info) == want, GST_VIDEO_INFO_WIDTH(&info),
+          GST_VIDEO_INFO_HEIGHT(&info), w, h);
     }
     if (!problem.str().empty()) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -228,8 +243,9 @@ struct KinovaCamera::Streams {
     gst_buffer_unmap(buffer, &map);
   }
 
-  // The first error or end-of-stream on either bus, "" when there is none.
-  std::string busError() {
+  // The first error or end-of-stream on either bus, "" when there is none; `url` is set to the
+  // URL of the stream that failed.
+  std::string busError(std::string* url = nullptr) {
     for (Stream* s : {&color, &depth}) {
       GstMessage* msg = gst_bus_pop_filtered(
           s->bus, static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_EOS));
@@ -248,6 +264,7 @@ struct KinovaCamera::Streams {
         g_free(debug);
       }
       gst_message_unref(msg);
+      if (url) *url = s->url;
       return text;
     }
     return {};
@@ -324,7 +341,11 @@ Status KinovaCamera::open() {
     st->pipeline = pipeline;
     st->bus = gst_element_get_bus(pipeline);
     GstElement* rtsp = gst_bin_get_by_name(GST_BIN(pipeline), "src");
-    g_object_set(rtsp, "location", st->url.c_str(), nullptr);
+    // rtspsrc waits 20 s for a TCP read by default (a server that announces a long body and
+    // stalls): bound each wait by the capture's timeout, so that closing the streams after a
+    // timeout does not wait longer than the capture did (docs/camera.md "Faults").
+    const auto wait_us = static_cast<guint64>(params_.timeout_s * 1e6);
+    g_object_set(rtsp, "location", st->url.c_str(), "tcp-timeout", wait_us, nullptr);
     gst_object_unref(rtsp);
     GstElement* appsink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
     GstAppSinkCallbacks callbacks{};
@@ -366,9 +387,10 @@ Status KinovaCamera::capture(Capture& out) {
   std::optional<ColorFrame> color;
   const Duration tolerance = fromSeconds(params_.sync_tolerance_s);
   for (;;) {
-    if (std::string e = s.busError(); !e.empty()) {
+    std::string failed_url;
+    if (std::string e = s.busError(&failed_url); !e.empty()) {
       return failWith(FaultCode::kCommunication,
-                      e + "; " + remedy(params_.depth_url) + " (the next capture reconnects)");
+                      e + "; " + remedy(failed_url) + " (the next capture reconnects)");
     }
     std::string format_error;
     {
@@ -408,7 +430,19 @@ Status KinovaCamera::capture(Capture& out) {
     if (clock()->now() - start > timeout) {
       std::ostringstream os;
       os.precision(3);
-      if (depths.empty()) {
+      std::uint64_t arrived = 0;
+      {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        arrived = s.depth_count - first;
+      }
+      if (depths.empty() && arrived > 0) {
+        os << "only " << arrived << " of the " << params_.frames << " depth frames asked for came "
+           << "from " << params_.depth_url << " within " << params_.timeout_s << " s (about "
+           << arrived / params_.timeout_s << " per second); raise the timeout (--timeout, the "
+           << "camera section's timeout_s) to at least "
+           << std::ceil(1.5 * params_.frames * params_.timeout_s / arrived)
+           << " s, or ask for fewer frames";
+      } else if (depths.empty()) {
         os << "no depth frame from " << params_.depth_url << " within " << params_.timeout_s
            << " s; " << remedy(params_.depth_url);
       } else {

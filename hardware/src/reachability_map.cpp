@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 
 namespace palpate::hw {
 namespace {
@@ -134,6 +135,28 @@ struct Reader {
     return true;
   }
 };
+
+// The fields save() writes before the bins: magic, version, key, cell, divisions, neighbourhood,
+// samples, seed, z0, nr, nz, J1 sign, bin words.
+constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + 8 + 8 + 4 + 8 + 8 + 8 + 8 + 4 + 4 + 4 + 8;
+
+// The size (bytes) a cache file must have by its header; 0 when the header is cut short or its
+// grid is impossible. It bounds what load() reads.
+std::uint64_t sizeFromHeader(const std::string& head) {
+  if (head.size() < kHeaderBytes) return 0;
+  std::int32_t divisions = 0, nr = 0, nz = 0;
+  std::memcpy(&divisions, head.data() + sizeof kMagic + 4 + 8 + 8, sizeof divisions);
+  std::memcpy(&nr, head.data() + kHeaderBytes - 8 - 12, sizeof nr);
+  std::memcpy(&nz, head.data() + kHeaderBytes - 8 - 8, sizeof nz);
+  if (divisions <= 0 || divisions > 1000 || nr <= 0 || nz <= 0 || nr > 100000 || nz > 100000) {
+    return 0;
+  }
+  const std::uint64_t cells = static_cast<std::uint64_t>(nr) * static_cast<std::uint64_t>(nz);
+  const std::uint64_t n = static_cast<std::uint64_t>(divisions);
+  const std::uint64_t words = (cells * kFaces * n * n + 63) / 64;
+  const std::uint64_t floats = cells * kFaces * kGen3Joints;
+  return kHeaderBytes + words * 8 + 8 + floats * 4 + 8;
+}
 
 double msSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -344,10 +367,24 @@ std::optional<ReachabilityMap> ReachabilityMap::load(const std::string& path,
     if (why) *why = reason;
     return std::nullopt;
   };
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return fail("cannot be read");
-  const std::string buf((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (buf.size() < sizeof kMagic + sizeof(std::uint64_t)) return fail("is truncated");
+  // Only a regular file is opened (a FIFO would block, /dev/zero never end), its header first:
+  // the file must have the size the header gives before anything more is read.
+  const RegularFileRead head =
+      readRegularFile(path, std::numeric_limits<std::uint64_t>::max(), kHeaderBytes);
+  if (!head.bytes) return fail(head.problem);
+  if (head.bytes->size() < kHeaderBytes) return fail("is truncated");
+  if (std::memcmp(head.bytes->data(), kMagic, sizeof kMagic) != 0) {
+    return fail("is not a reachability map");
+  }
+  const std::uint64_t expected = sizeFromHeader(*head.bytes);
+  if (expected == 0) return fail("has an invalid grid");
+  if (head.size != expected) {
+    return fail("holds " + std::to_string(head.size) + " bytes where its header says " +
+                std::to_string(expected) + " (truncated, or not a file Palpate wrote)");
+  }
+  const RegularFileRead whole = readRegularFile(path, expected);
+  if (!whole.bytes) return fail(whole.problem);
+  const std::string& buf = *whole.bytes;
   Fnv f;
   f.add(buf.data(), buf.size() - sizeof(std::uint64_t));
   std::uint64_t stored_sum = 0;

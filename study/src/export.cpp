@@ -16,6 +16,7 @@
 
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/version.h"
 #include "store_internal.h"
 
@@ -43,30 +44,23 @@ std::string cell(const SqlValue& v) {
 
 class CsvWriter {
  public:
+  // The rows are kept until close(), which writes the file atomically (safe_files.h).
   CsvWriter(const std::string& path, const std::vector<std::string>& header) : path_(path) {
-    out_.open(path, std::ios::binary | std::ios::trunc);
-    if (!out_) throw Error("cannot write '" + path + "': " + std::strerror(errno));
     row(header);
   }
   void row(const std::vector<std::string>& fields) {
     for (std::size_t i = 0; i < fields.size(); ++i) out_ << (i ? "," : "") << fields[i];
     out_ << "\n";
   }
-  void close() {
-    out_.close();
-    if (!out_) throw Error("writing '" + path_ + "' failed (disk full?)");
-  }
+  void close() { writeTextAtomically(path_, out_.str()); }
 
  private:
   std::string path_;
-  std::ofstream out_;
+  std::ostringstream out_;
 };
 
 void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw Error("cannot write '" + path + "' (disk full or read-only?)");
+  writeTextAtomically(path, text);
 }
 
 void ensureDir(const std::string& dir) {
@@ -250,7 +244,7 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
                                    sets,
                                    pr.ok ? "1" : "0",
                                    csvField(pr.fault),
-                                   pr.fault_step,
+                                   csvField(pr.fault_step),
                                    num(pr.width_m)};
         nlohmann::json pj = {{"grasp_id", pr.grasp_id},
                              {"ok", pr.ok},

@@ -11,6 +11,7 @@
 
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/version.h"
 #include "palpate/study/export.h"
 #include "palpate/study/informativeness.h"
@@ -37,10 +38,7 @@ std::string fixed(double v, int decimals) {
 }
 
 void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw Error("cannot write '" + path + "' (disk full or read-only?)");
+  writeTextAtomically(path, text);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -10,6 +11,7 @@
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/study/oracle_participant.h"
+#include "study_util.h"
 
 namespace palpate::study {
 
@@ -165,6 +167,25 @@ SubjectAction PickFileParticipant::next(const SubjectView& view) {
     a.kind = SubjectAction::Kind::kConfirm;
   }
   return a;
+}
+
+void checkScriptedSpec(const std::string& spec) {
+  const std::string prefix = "scripted:";
+  const std::string what = spec.rfind(prefix, 0) == 0 ? spec.substr(prefix.size()) : "";
+  if (what.empty()) {
+    throw Error("participant '" + spec +
+                "': use scripted:policy, scripted:oracle or scripted:PICK_FILE; nothing was run");
+  }
+  if (what == "policy" || what == "oracle") return;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(what, ec)) {
+    const std::string nearest = detail::nearestName(what, {"policy", "oracle"});
+    const std::string near = nearest.empty() ? "" : " (did you mean scripted:" + nearest + "?)";
+    throw Error("participant '" + spec + "': '" + what +
+                "' is neither policy nor oracle, and no pick file of that name exists" + near +
+                "; use scripted:policy, scripted:oracle or scripted:PICK_FILE; nothing was run");
+  }
+  PickFileParticipant parse(what, "");  // throws for a file it cannot read
 }
 
 std::unique_ptr<Subject> makeScriptedSubject(const std::string& spec,

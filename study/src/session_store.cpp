@@ -102,6 +102,18 @@ const char* toString(SubjectEventKind kind) {
 
 namespace detail {
 
+[[noreturn]] void rethrowCheckpointFailure(const SQLite::Exception& e, const std::string& path) {
+  const int code = e.getErrorCode() & 0xff;  // the primary code of an extended one
+  if (code != SQLITE_FULL && code != SQLITE_IOERR) {
+    rethrowSqlite(e, path, "checkpointing the finished trial");
+  }
+  throw Error("study database '" + path + "': the finished trial is recorded (in the journal '" +
+              path + "-wal'), but copying it into the database file failed (" +
+              (code == SQLITE_FULL ? std::string("the disk is full") : std::string(e.what())) +
+              "); free space and run the next command: it completes the copy. Keep the -wal "
+              "file beside the database until then (a copy of the store needs both)");
+}
+
 [[noreturn]] void rethrowSqlite(const SQLite::Exception& e, const std::string& path,
                                 const std::string& doing) {
   const int code = e.getErrorCode();
@@ -622,7 +634,7 @@ void SessionStore::checkpoint() {
   try {
     db_->exec("PRAGMA wal_checkpoint(TRUNCATE)");
   } catch (const SQLite::Exception& e) {
-    rethrowSqlite(e, databasePath(dir_), "checkpointing the finished trial");
+    detail::rethrowCheckpointFailure(e, databasePath(dir_));
   }
 }
 

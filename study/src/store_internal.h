@@ -49,6 +49,11 @@ inline std::string sqlText(const SqlValue& v) {
 [[noreturn]] void rethrowSqlite(const SQLite::Exception& e, const std::string& path,
                                 const std::string& doing);
 
+// A failed checkpoint (SessionStore::checkpoint) comes after the trial's commit: the trial is
+// recorded, in the WAL journal. The message says so (rethrowSqlite's "this step was not written"
+// would contradict `study status`) and what to do.
+[[noreturn]] void rethrowCheckpointFailure(const SQLite::Exception& e, const std::string& path);
+
 // Runs `body` in one IMMEDIATE transaction and commits; a SQLite failure becomes rethrowSqlite's
 // error ("... while <doing>").
 void inTransaction(SQLite::Database& db, const std::string& path, const std::string& doing,

@@ -445,6 +445,9 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
     if (!root["backend_params"].IsMap())
       c.fail(root["backend_params"], "backend_params", "expected a mapping");
     def.backend_params = yamlToJson(c, root["backend_params"], "backend_params");
+    for (const auto& kv : root["backend_params"]) {
+      def.backend_params_lines[kv.first.Scalar()] = kv.first.Mark().line + 1;
+    }
   }
   if (root["camera"]) {
     if (!root["camera"].IsMap()) c.fail(root["camera"], "camera", "expected a mapping (host, ...)");

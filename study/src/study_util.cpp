@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 
 namespace palpate::study::detail {
 
@@ -75,47 +77,37 @@ std::int64_t monotonicNowNs() {
   return duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count();
 }
 
-namespace {
-[[noreturn]] void fail(const std::string& what, const std::string& path) {
-  throw Error("cannot write '" + path + "' (" + what + "): " + std::strerror(errno) +
-              "; free disk space or fix the folder's permissions, then run the command again");
-}
-}  // namespace
-
 void writeFileDurably(const std::string& path, const std::string& bytes) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("open", tmp.string());
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int saved = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      errno = saved;
-      fail("write", tmp.string());
+  writeTextAtomically(path, bytes);  // temporary file, fsync, rename, fsync of the folder
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
     }
-    done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    const int saved = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    errno = saved;
-    fail("fsync", tmp.string());
+  return row[b.size()];
+}
+
+std::string nearestName(const std::string& text, const std::vector<std::string>& candidates) {
+  const std::size_t limit = std::max<std::size_t>(2, text.size() / 3);
+  std::string best;
+  std::size_t best_distance = limit + 1;
+  for (const std::string& c : candidates) {
+    const std::size_t d = editDistance(text, c);
+    if (d < best_distance) {
+      best = c;
+      best_distance = d;
+    }
   }
-  ::close(fd);
-  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("rename", path);
-  const std::string dir = target.parent_path().empty() ? "." : target.parent_path().string();
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  return best;
 }
 
 }  // namespace palpate::study::detail

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace palpate::study::detail {
 
@@ -29,5 +30,11 @@ std::int64_t monotonicNowNs();
 void writeFileDurably(const std::string& path, const std::string& bytes);
 
 std::string readFile(const std::string& path);  // throws palpate::Error
+
+// Levenshtein distance (insertions, deletions, substitutions of bytes).
+std::size_t editDistance(const std::string& a, const std::string& b);
+// The candidate nearest to `text` by editDistance when it is at most a third of the text's length
+// away (at least 2), "" otherwise: the suggestion for a misspelt name.
+std::string nearestName(const std::string& text, const std::vector<std::string>& candidates);
 
 }  // namespace palpate::study::detail

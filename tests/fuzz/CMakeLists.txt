@@ -37,12 +37,13 @@ endfunction()
 palpate_fuzz_library(palpate_fuzz_core
   SOURCES ${_src}/core/src/error.cpp ${_src}/core/src/types.cpp ${_src}/core/src/cloud_io.cpp
           ${_src}/core/src/cloud_file_check.cpp ${_src}/core/src/grasp_pool_io.cpp
-          ${_src}/core/src/system_limits.cpp
+          ${_src}/core/src/system_limits.cpp ${_src}/core/src/json_files.cpp
+          ${_src}/core/src/safe_files.cpp
   INCLUDES ${_src}/core/include ${_src}/core/src ${CMAKE_CURRENT_BINARY_DIR}/include
   LINK palpate_fuzz_pcl Eigen3::Eigen nlohmann_json::nlohmann_json)
 # The external runner's files: plan.json and probe files (palpate_core subset).
 palpate_fuzz_library(palpate_fuzz_files
-  SOURCES ${_src}/core/src/execution_files.cpp ${_src}/core/src/json_files.cpp
+  SOURCES ${_src}/core/src/execution_files.cpp
   INCLUDES ${_src}/core/include
   LINK palpate_fuzz_core)
 # Modbus RTU framing and the Hand-E register map (palpate_hardware subset; no libmodbus).
@@ -57,7 +58,7 @@ palpate_fuzz_library(palpate_fuzz_study
           ${_src}/study/src/camera_settings.cpp
           ${_src}/core/src/method_params.cpp ${_src}/core/src/selection.cpp
           ${_src}/core/src/rotation_metrics.cpp ${_src}/core/src/camera_file.cpp
-          ${_src}/core/src/json_files.cpp ${_src}/core/src/pose_file.cpp
+          ${_src}/core/src/pose_file.cpp
           ${_src}/hardware/src/kinova_camera_params.cpp
   INCLUDES ${_src}/study/include ${_src}/study/src ${_src}/hardware/include
   LINK palpate_fuzz_core yaml-cpp)

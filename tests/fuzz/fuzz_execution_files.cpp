@@ -3,9 +3,11 @@
 //
 // Input: byte 0 chooses a probe file (even) or plan.json (odd); the rest is the file's content. A
 // palpate::Error is a correct answer. What is accepted must be what the format promises (10 x 18
-// finite frames with timestamps that do not decrease, a known outcome, finite poses) and must
-// survive a write -> read round trip unchanged.
+// finite frames with timestamps that do not decrease, a known outcome, finite poses, nothing
+// nested deeper than kJsonMaxDepth) and must survive a write -> read round trip unchanged. The
+// seeds include depth bombs and keys given twice (tests/fuzz/make_corpus.py).
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +18,16 @@
 
 namespace {
 
+// Nesting depth of a parsed value (bounded by the reader, so the recursion is too).
+int depthOf(const nlohmann::json& j) {
+  int d = 0;
+  if (j.is_structured()) {
+    for (const auto& v : j) d = std::max(d, depthOf(v));
+    ++d;
+  }
+  return d;
+}
+
 void checkProbe(const std::string& path) {
   palpate::ProbeFile p;
   try {
@@ -24,6 +36,8 @@ void checkProbe(const std::string& path) {
     return;
   }
   const palpate::ProbeObservation& o = p.observation;
+  // The device field sits one level below the file's top object.
+  if (depthOf(p.device) >= palpate::kJsonMaxDepth) __builtin_trap();
   if (!std::isfinite(o.width_m) || o.width_m < 0 || o.width_m > 1) __builtin_trap();
   if (!o.ok && (o.fault.empty() || o.fault_step.empty())) __builtin_trap();
   for (const auto& frames : p.frames) {

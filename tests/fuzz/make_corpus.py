@@ -292,6 +292,21 @@ def execution_files():
                         "squeeze_m": 0.0, "force_n": 20.0, "seed": "7",
                         "probe_file": "probe_12.json"}]}
     write("fuzz_execution_files", "plan.json", b"\1" + json.dumps(plan).encode())
+    # Hostile shapes (docs/robustness.md): nesting far past the readers' limit (it overflowed the
+    # stack in nlohmann's copy before the limit), also inside the free-form "device" field, and a
+    # key given twice (the last one won). Each fits libFuzzer's -max_len of scripts/fuzz.
+    depth = 30000
+    write("fuzz_execution_files", "probe_depth_bomb_arrays.json",
+          b"\0" + b"[" * depth + b"]" * depth)
+    write("fuzz_execution_files", "plan_depth_bomb_objects.json",
+          b"\1" + b'{"a":' * (depth // 3) + b"0" + b"}" * (depth // 3))
+    deep_device = json.dumps(dict(ok, device="@")).encode()
+    write("fuzz_execution_files", "probe_deep_device.json",
+          b"\0" + deep_device.replace(b'"@"', b"[" * depth + b"]" * depth))
+    dup = json.dumps(ok).encode().replace(b'"grasp_id": 12', b'"grasp_id": 99999, "grasp_id": 12')
+    write("fuzz_execution_files", "probe_duplicate_key.json", b"\0" + dup)
+    dup_plan = json.dumps(plan).encode().replace(b'"trial": 5', b'"trial": 5, "trial": 6')
+    write("fuzz_execution_files", "plan_duplicate_key.json", b"\1" + dup_plan)
 
 
 if __name__ == "__main__":

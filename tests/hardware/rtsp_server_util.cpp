@@ -145,7 +145,7 @@ struct RtspTestServer::Impl {
   bool running = false;
 };
 
-RtspTestServer::RtspTestServer(const BoxScene& scene, int fps, int port)
+RtspTestServer::RtspTestServer(const BoxScene& scene, int fps, int port, bool gray8_depth)
     : impl_(std::make_unique<Impl>()) {
   static std::once_flag once;
   std::call_once(once, [] { gst_init(nullptr, nullptr); });
@@ -156,10 +156,17 @@ RtspTestServer::RtspTestServer(const BoxScene& scene, int fps, int port)
     impl_->depth.bytes[2 * i] = static_cast<std::uint8_t>(d.mm[i] & 0xff);
     impl_->depth.bytes[2 * i + 1] = static_cast<std::uint8_t>(d.mm[i] >> 8);
   }
+  if (gray8_depth) {
+    impl_->depth.bytes.resize(d.mm.size());
+    for (std::size_t i = 0; i < d.mm.size(); ++i) {
+      impl_->depth.bytes[i] = static_cast<std::uint8_t>(d.mm[i] >> 2);
+    }
+  }
   impl_->color.bytes = c.rgb;
   const std::string rate = ",framerate=" + std::to_string(fps) + "/1";
-  impl_->depth.caps = "video/x-raw,format=GRAY16_LE,width=" + std::to_string(d.width) +
-                      ",height=" + std::to_string(d.height) + rate;
+  impl_->depth.caps = std::string("video/x-raw,format=") + (gray8_depth ? "GRAY8" : "GRAY16_LE") +
+                      ",width=" + std::to_string(d.width) + ",height=" + std::to_string(d.height) +
+                      rate;
   impl_->color.caps = "video/x-raw,format=RGB,width=" + std::to_string(c.width) +
                       ",height=" + std::to_string(c.height) + rate;
   impl_->depth.fps = impl_->color.fps = fps;

@@ -38,8 +38,10 @@ hw::ColorFrame renderColor(const BoxScene& scene);  // RGB, a grey checker table
 
 class RtspTestServer {
  public:
-  // Starts serving at `fps` frames per second; port 0 = a free one. Throws std::runtime_error.
-  explicit RtspTestServer(const BoxScene& scene, int fps = 10, int port = 0);
+  // Starts serving at `fps` frames per second; port 0 = a free one. `gray8_depth`: the depth
+  // stream in 8-bit grey (a misconfigured device) instead of Z16. Throws std::runtime_error.
+  explicit RtspTestServer(const BoxScene& scene, int fps = 10, int port = 0,
+                          bool gray8_depth = false);
   ~RtspTestServer();
   RtspTestServer(const RtspTestServer&) = delete;
   RtspTestServer& operator=(const RtspTestServer&) = delete;

@@ -418,6 +418,52 @@ TEST_F(ExternalBackend, ImportProbesRefusesATrialThatDoesNotWait) {
   EXPECT_THAT(pending.output, HasSubstr("not waiting for its probes"));
 }
 
+// Issue 24 U8: `import-probes` said "imported 15" when 10 were new (the count was the trial's).
+TEST_F(ExternalBackend, ImportProbesCountsTheNewProbesOnly) {
+  TempDir dir;
+  const std::string yaml = testing::writeFile(dir / "study.yaml", studyYaml());
+  const StudyDefinition def = loadStudyDefinition(yaml);
+  SimTrialBackend sim(def, simBackendParams(def));
+  const std::string probes = dir / "probes";
+  const WaitingTrial w = firstWaitingTrial(dir, def, sim, probes);
+  const std::size_t n = w.plan.grasps.size();
+  ASSERT_GE(n, 2u);
+  const std::string last = probes + "/" + probeFileName(w.plan.grasps.back().grasp_id);
+  fs::rename(last, dir / "aside.json");
+  EXPECT_THROW(importProbes(dir, def, w.trial, probes), Error);  // n - 1 kept, one missing
+  fs::rename(dir / "aside.json", last);
+  const auto r =
+      palpate::testing::runCli("study import-probes " + yaml + " --store " + (dir / "ext") +
+                               " --trial " + std::to_string(w.trial) + " " + probes);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr("imported 1 new probe(s) (" + std::to_string(n) + " stored in all)"));
+}
+
+// Issue 24 S7: a fault message holding U+0000 reached probes.csv as a raw NUL byte.
+TEST_F(ExternalBackend, AControlCharacterInAFaultIsEscapedInTheExport) {
+  TempDir dir;
+  const std::string yaml = testing::writeFile(dir / "study.yaml", studyYaml());
+  const StudyDefinition def = loadStudyDefinition(yaml);
+  SimTrialBackend sim(def, simBackendParams(def));
+  const std::string probes = dir / "probes";
+  const WaitingTrial w = firstWaitingTrial(dir, def, sim, probes);
+  const std::string file = probes + "/" + probeFileName(w.plan.grasps.front().grasp_id);
+  nlohmann::json j = readJson(file);
+  j["outcome"] = "fault";
+  j["fault"] = {{"step", "approach"}, {"message", std::string("arm\0stop\x1b[2J", 12)}};
+  for (auto& pad : j["pads"]) pad["frames"] = nlohmann::json::array();
+  writeJson(file, j);
+  importProbes(dir, def, w.trial, probes);
+  const auto r = palpate::testing::runCli("study export " + yaml + " --store " + (dir / "ext") +
+                                          " --out " + (dir / "export"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string csv = readText(dir / "export/probes.csv");
+  EXPECT_THAT(csv, HasSubstr("arm\\u0000stop\\u001b[2J"));
+  EXPECT_EQ(csv.find('\0'), std::string::npos);
+  EXPECT_EQ(csv.find('\x1b'), std::string::npos);
+}
+
 TEST_F(ExternalBackend, PlanHasPosesWidthsAndOrder) {
   TempDir dir;
   const StudyDefinition def =

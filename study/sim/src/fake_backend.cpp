@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "palpate/core/cloud_io.h"
@@ -39,21 +40,35 @@ double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 
 }  // namespace
 
+const std::vector<BackendParamSpec>& fakeBackendParamSpecs() {
+  static const std::vector<BackendParamSpec> specs{
+      {"fake_latency_ms", "sleep per step and probe (ms)", true, 0.0, 60000.0},
+      {"fake_fault_rate", "probability that a probe faults", true, 0.0, 1.0},
+      {"fake_pool_size", "grasps per pool", true, 10.0, 100000.0},
+      {"fake_cloud_points", "mesh samples per capture", true, 100.0, 1e7}};
+  return specs;
+}
+
 FakeBackendParams fakeBackendParams(const nlohmann::json& j) {
   FakeBackendParams p;
-  auto number = [&](const char* key, double& out, double lo, double hi) {
+  auto number = [&](const char* key, double& out) {
     if (!j.contains(key)) return;
-    if (!j[key].is_number() || !(j[key].get<double>() >= lo && j[key].get<double>() <= hi)) {
-      throw Error(std::string("backend_params.") + key + " must be a number in [" +
-                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    const auto& specs = fakeBackendParamSpecs();
+    const BackendParamSpec& s = *std::find_if(
+        specs.begin(), specs.end(), [&](const BackendParamSpec& x) { return x.key == key; });
+    if (!j[key].is_number() || !(j[key].get<double>() >= s.min && j[key].get<double>() <= s.max)) {
+      std::ostringstream os;
+      os << "backend_params." << key << " must be a number in [" << s.min << ", " << s.max << "] ("
+         << s.description << "), got " << j[key].dump().substr(0, 60);
+      throw Error(os.str());
     }
     out = j[key].get<double>();
   };
   double pool = p.pool_size, points = p.cloud_points;
-  number("fake_latency_ms", p.latency_ms, 0.0, 60000.0);
-  number("fake_fault_rate", p.fault_rate, 0.0, 1.0);
-  number("fake_pool_size", pool, 10.0, 100000.0);
-  number("fake_cloud_points", points, 100.0, 1e7);
+  number("fake_latency_ms", p.latency_ms);
+  number("fake_fault_rate", p.fault_rate);
+  number("fake_pool_size", pool);
+  number("fake_cloud_points", points);
   p.pool_size = static_cast<int>(pool);
   p.cloud_points = static_cast<int>(points);
   return p;

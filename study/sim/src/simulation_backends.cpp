@@ -9,12 +9,19 @@
 namespace palpate::study {
 
 void registerSimulationBackends() {
-  registerTrialBackend("fake", [](const StudyDefinition& def) -> std::unique_ptr<TrialBackend> {
-    return std::make_unique<FakeTrialBackend>(fakeBackendParams(def.backend_params));
-  });
-  registerTrialBackend("sim", [](const StudyDefinition& def) -> std::unique_ptr<TrialBackend> {
-    return std::make_unique<SimTrialBackend>(def, simBackendParams(def));
-  });
+  registerTrialBackend(
+      "fake",
+      [](const StudyDefinition& def) -> std::unique_ptr<TrialBackend> {
+        return std::make_unique<FakeTrialBackend>(fakeBackendParams(def.backend_params));
+      },
+      fakeBackendParamSpecs());
+  registerTrialBackend("sim",
+                       [](const StudyDefinition& def) -> std::unique_ptr<TrialBackend> {
+                         return std::make_unique<SimTrialBackend>(def, simBackendParams(def));
+                       },
+                       {{"sim_faults", "faults injected at an object's trial (a list)"},
+                        {"sim_fault_rate", "probability that a probe faults", true, 0.0, 1.0},
+                        {"sim_fault_kinds", "the faults sim_fault_rate draws from (a list)"}});
 }
 
 }  // namespace palpate::study

@@ -43,11 +43,29 @@
 namespace palpate {
 
 // --- JSON files ---------------------------------------------------------------------------------
-// Creates the folder (and its parents) when missing; throws when it cannot.
+// Creates the folder (and its parents) when missing and checks that it takes a new file
+// (safe_files.h checkWritableFolder); throws palpate::Error with the reason when it cannot.
 void ensureDirectory(const std::string& dir);
-// Pretty JSON (indent 2) and a newline; throws palpate::Error on failure (disk full, permission).
+// Pretty JSON (indent 2) and a newline, written atomically (safe_files.h writeTextAtomically):
+// throws palpate::Error with the reason (disk full, permission) and leaves no partial file.
 void writeJsonFile(const std::string& path, const nlohmann::json& value);
-// Throws palpate::Error naming the `what` file when it cannot be opened or is not JSON.
+// The one JSON parser of Palpate's input files (docs/robustness.md "Mechanisms"): nesting past
+// kJsonMaxDepth levels and a key given twice in one object are refused before any value is built,
+// and no message holds the text's bytes.
+inline constexpr int kJsonMaxDepth = 64;
+struct JsonText {
+  nlohmann::json value;  // null when `problem` is set
+  // Why the text is refused, to follow a file's name: "is not valid JSON (parse error at line 3,
+  // column 7: ...)", "is nested too deep: ...", "gives the key 'id' twice in one object ...".
+  std::string problem;
+  bool refused_shape = false;  // complete JSON refused for its depth or a repeated key
+};
+JsonText parseJsonText(const std::string& text);
+// parseJsonText, throwing palpate::Error "WHAT file 'PATH' PROBLEM".
+nlohmann::json parseJsonOrThrow(const std::string& text, const std::string& what,
+                                const std::string& path);
+// Reads a regular file of bounded size (safe_files.h readRegularFile) and parses it; throws
+// palpate::Error naming the `what` file when it cannot be read or is not accepted JSON.
 nlohmann::json readJsonFile(const std::string& path, const std::string& what);
 // The value of a JSON integer in [lo, hi]; nullopt for anything else. A float (1e300), a value
 // out of range (4294967297) or another type is never cast, so it cannot wrap onto a valid id.
@@ -94,7 +112,8 @@ nlohmann::json saliencyRunJson(const SaliencyMap& map, std::size_t tactile_poses
                                const SaliencyParams& params);
 
 // --- CSV ---------------------------------------------------------------------------------------
-// One RFC 4180 field: quoted (with doubled quotes) when it holds a comma, a quote, \n or \r.
+// One RFC 4180 field: control characters escaped (printableText of safe_files.h), then quoted
+// (with doubled quotes) when it holds a comma, a quote or \n. Every CSV export writes through it.
 std::string csvField(const std::string& text);
 
 // --- Grasp-id lists -----------------------------------------------------------------------------

@@ -159,7 +159,8 @@ void serialize(MethodParams& p, Archive& a) {
               "phi (paper), geodesic or jaw_symmetric", "--ranking"}, l.ranking);
   a(ParamSpec{"selection", "max_grasps", "", 0, 100000, "docs/method.md \"Selection\" (cap)",
               "Keep at most this many grasps: more votes first, then smaller phi, distance, id "
-              "(0 or absent: no cap, the paper's n_a)", "--max-grasps", nullptr, true, true,
+              "(no cap, the paper's n_a: --max-grasps 0, or no key in a study file)",
+              "--max-grasps", nullptr, true, true,
               true}, l.max_grasps);
 
   ProbingParams& r = p.probe;

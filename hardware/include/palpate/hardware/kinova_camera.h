@@ -63,6 +63,13 @@ struct ColorFrame {
 CloudPtr registerDepthToColor(const DepthFrame& depth, const ColorFrame& color,
                               const CameraCalibration& calibration);
 
+// What is wrong with frames of `format` (GStreamer's name: "GRAY8"), width x height from `url`
+// against the expected format (`format_ok`) and size; "" when nothing is. The remedy follows the
+// fault: another format is the wrong stream or device setting, another size the calibration's.
+std::string frameFormatProblem(const std::string& url, bool depth, const std::string& format,
+                               bool format_ok, int width, int height, int want_width,
+                               int want_height);
+
 // Averages depth frames pixel by pixel (a pixel missing in any frame is missing).
 DepthFrame averageDepth(const std::vector<DepthFrame>& frames);
 

@@ -69,4 +69,9 @@ std::unique_ptr<Subject> makeScriptedSubject(const std::string& spec,
                                              const std::string& participant,
                                              const ScriptedContext& context = {});
 
+// Checks a --participant spec before anything is written (the pick file is read and parsed):
+// throws palpate::Error naming the spec and the remedy, suggesting "scripted:policy" for a
+// misspelt policy ("scripted:polcy").
+void checkScriptedSpec(const std::string& spec);
+
 }  // namespace palpate::study

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,9 @@ struct StudyDefinition {
   nlohmann::json method = nlohmann::json::object();
   // Backend-specific settings (e.g. the fake backend's latency), also stored.
   nlohmann::json backend_params = nlohmann::json::object();
+  // The study file's line (1-based) of each top-level key of backend_params, for messages
+  // (checkBackendParams of backend_registry.h).
+  std::map<std::string, int> backend_params_lines;
   // The wrist camera a study captures from (camera_settings.h; docs/camera.md "In a study
   // file"), as written in the file (validated when loaded); {} when the study has none.
   nlohmann::json camera = nlohmann::json::object();

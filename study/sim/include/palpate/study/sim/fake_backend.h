@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 
+#include "palpate/study/backend_registry.h"
 #include "palpate/study/trial_backend.h"
 
 namespace palpate::study {
@@ -31,6 +32,8 @@ struct FakeBackendParams {
   int pool_size = 240;       // grasps per pool, >= 10 (the paper's pools have > 200)
   int cloud_points = 3000;   // mesh samples before visibility culling, >= 100
 };
+// The fake_* keys of backend_params with their ranges, as the backend registry declares them.
+const std::vector<BackendParamSpec>& fakeBackendParamSpecs();
 // Reads the fake_* keys of a study's backend_params; throws palpate::Error on bad values.
 FakeBackendParams fakeBackendParams(const nlohmann::json& backend_params);
 
