@@ -94,7 +94,7 @@ struct StudyReader {
     const double lo = spec.lo_means_none ? spec.lo + 1 : spec.lo;
     if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= spec.hi)) {
       std::ostringstream os;
-      os << name(spec) << " must be a " << (spec.lo_means_none ? "whole " : "") << "number in ["
+      os << name(spec) << " must be a number in ["
          << numberText(lo) << ", " << numberText(spec.hi) << "], got " << shown(v);
       if (spec.lo_means_none) os << "; leave the key out for none (" << spec.help << ")";
       throw Error(os.str());

@@ -64,7 +64,10 @@ Pose loadPose(const std::string& path) {
         values.push_back(std::stod(tok, &pos));
         if (pos != tok.size()) throw std::invalid_argument(tok);
       } catch (const std::exception&) {
-        throw Error("pose file '" + path + "': '" + tok + "' is not a number");
+        // The token itself is not shown: the file may be anything (docs/robustness.md).
+        throw Error("pose file '" + path + "': value " + std::to_string(values.size() + 1) +
+                    " is not a number; a pose file holds the 16 numbers of a row-major 4x4 "
+                    "matrix (text or a JSON array)");
       }
     }
   }

@@ -121,7 +121,7 @@ RegularFileRead readRegularFile(const std::string& path, std::uint64_t max_bytes
 std::string readInputFile(const std::string& path, const std::string& what,
                           std::uint64_t max_bytes) {
   RegularFileRead r = readRegularFile(path, max_bytes);
-  if (!r.bytes) throw Error("cannot read the " + what + " file '" + path + "': it " + r.problem);
+  if (!r.bytes) throw Error("cannot open the " + what + " file '" + path + "': it " + r.problem);
   return std::move(*r.bytes);
 }
 

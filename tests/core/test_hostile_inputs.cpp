@@ -93,7 +93,7 @@ TEST_F(HostileInputs, JsonNestedTooDeepIsRefusedByEveryReader) {
   std::string deep_device = probeText();
   deep_device.replace(deep_device.find("\"@\""), 3, arrays);
   for (const auto& [what, read] : readers()) {
-    for (const std::string* text : {&arrays, &objects}) {
+    for (const std::string* text : std::vector<const std::string*>{&arrays, &objects}) {
       const std::string path = write(what + "_deep.json", *text);
       const std::string e = errorOf([&] { read(path); });
       EXPECT_THAT(e, HasSubstr("nested too deep")) << what;
@@ -137,7 +137,7 @@ TEST_F(HostileInputs, AKeyGivenTwiceIsRefusedByEveryReader) {
 TEST_F(HostileInputs, AJsonParseErrorEchoesNoByteOfTheFile) {
   const std::string passwd = write("passwd.json", "root:x:0:0:root:/root:/bin/bash\n");
   std::string e = errorOf([&] { readProbeFile(passwd, std::nullopt); });
-  EXPECT_THAT(e, HasSubstr("is not valid JSON (parse error at line 1, column 2"));
+  EXPECT_THAT(e, HasSubstr("is not valid JSON (parse error at line 1, column 1"));
   EXPECT_THAT(e, Not(HasSubstr("last read")));
   EXPECT_THAT(e, Not(HasSubstr("'r'")));
   EXPECT_THAT(e, Not(HasSubstr("root:")));
@@ -196,7 +196,7 @@ TEST_F(HostileInputs, ImplausibleIntrinsicsAreRefusedNamingTheField) {
 
 // S7: a fault message holding \u0000 reached probes.csv and metrics.csv as a raw NUL byte.
 TEST(HostileExports, ControlCharactersAreEscapedInEveryCsvField) {
-  const std::string field = csvField(std::string("bad\0fault\x1b[31m,red", 20));
+  const std::string field = csvField(std::string("bad\0fault\x1b[31m,red", 18));
   EXPECT_EQ(field.find('\0'), std::string::npos);
   EXPECT_EQ(field.find('\x1b'), std::string::npos);
   EXPECT_EQ(field, "\"bad\\u0000fault\\u001b[31m,red\"");
@@ -214,7 +214,7 @@ TEST(HostileMethodParams, AMaxGraspsOfZeroOrBelowGetsOneRangeAndOneRemedy) {
   };
   for (const char* v : {"0", "-3"}) {
     const std::string e = error(v);
-    EXPECT_THAT(e, HasSubstr("must be a whole number in [1, 100000], got " + std::string(v)));
+    EXPECT_THAT(e, HasSubstr("must be a number in [1, 100000], got " + std::string(v)));
     EXPECT_THAT(e, HasSubstr("leave the key out for none"));
     EXPECT_THAT(e, Not(HasSubstr("0 or absent")));
   }

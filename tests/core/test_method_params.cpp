@@ -105,7 +105,7 @@ TEST(MethodParamsDescription, StudyBlockTakesTheRangeEndsAndRefusesBeyond) {
     // a study file: leaving the key out says that.
     if (s.lo_means_none) {
       m[s.section][s.key] = s.lo;
-      EXPECT_THAT(errorOf(m), HasSubstr(name + " must be a whole number in [1, "));
+      EXPECT_THAT(errorOf(m), HasSubstr(name + " must be a number in [1, "));
       EXPECT_THAT(errorOf(m), HasSubstr("leave the key out for none"));
     }
     // Cross-field rules: the supervoxel seed spacing stays >= the voxel resolution, the largest

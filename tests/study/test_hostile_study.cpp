@@ -3,10 +3,14 @@
 // written), a checkpoint that fails after the trial was committed.
 
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <SQLiteCpp/Exception.h>
+#include <sqlite3.h>
 
 #include "cli_runner.h"
 #include "palpate/study/backend_registry.h"
