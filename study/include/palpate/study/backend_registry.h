@@ -20,7 +20,7 @@ namespace palpate::study {
 using TrialBackendFactory =
     std::function<std::unique_ptr<TrialBackend>(const StudyDefinition& def)>;
 
-// A key of backend_params that a backend reads (docs/study.md "backend_params"): the study file
+// A key of backend_params that a backend reads (docs/robustness.md "Mechanisms"): the study file
 // reader refuses a key no registered backend declares, suggesting the nearest declared one, and a
 // number outside its range, with the file and line, when the study is created.
 struct BackendParamSpec {
