@@ -1,6 +1,7 @@
 #include "palpate/core/cloud_io.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +19,7 @@
 
 #include "cloud_file_check.h"
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/system_limits.h"
 
 namespace fs = std::filesystem;
@@ -462,26 +464,31 @@ void saveCloud(const std::string& path, const Cloud& cloud, const CloudGrid& gri
     throw Error("cannot write '" + path + "': the folder " + parent.string() + " does not exist");
   }
   if (cloud.empty()) throw Error("cannot write '" + path + "': the cloud is empty");
+  if (ext != ".pcd" && ext != ".ply") {
+    throw Error("cannot write '" + path + "': use the extension .pcd or .ply");
+  }
   validateGrid(cloud, grid, "cannot write '" + path + "'");
   if (!grid.empty() && ext != ".pcd") {
     throw Error("cannot write '" + path + "': a cloud with its depth grid is saved as .pcd");
   }
   QuietPcl quiet;
-  int rc = -1;
-  try {
-    if (ext == ".pcd" && !grid.empty()) {
-      rc = pcl::PCDWriter().writeBinaryCompressed(path, withGrid(cloud, grid));
-    } else if (ext == ".pcd") {
-      rc = pcl::io::savePCDFileBinaryCompressed(path, cloud);
-    } else if (ext == ".ply") {
-      rc = pcl::io::savePLYFileBinary(path, cloud);
-    } else {
-      throw Error("cannot write '" + path + "': use the extension .pcd or .ply");
+  // PCL's writers leave a partial (or 0-byte) file when they fail: write a temporary one.
+  writeFileAtomically(path, [&](const std::string& tmp) {
+    int rc = -1;
+    errno = 0;
+    try {
+      if (ext == ".pcd" && !grid.empty()) {
+        rc = pcl::PCDWriter().writeBinaryCompressed(tmp, withGrid(cloud, grid));
+      } else if (ext == ".pcd") {
+        rc = pcl::io::savePCDFileBinaryCompressed(tmp, cloud);
+      } else {
+        rc = pcl::io::savePLYFileBinary(tmp, cloud);
+      }
+    } catch (const pcl::PCLException& e) {
+      throw Error(e.what());
     }
-  } catch (const pcl::PCLException& e) {
-    throw Error("cannot write '" + path + "': " + e.what());
-  }
-  if (rc < 0) throw Error("cannot write '" + path + "' (disk full or no permission?)");
+    if (rc < 0) throw Error(errno ? std::strerror(errno) : "the PCL writer failed");
+  });
 }
 
 }  // namespace palpate

@@ -11,6 +11,7 @@
 
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/core/version.h"
 #include "palpate/study/annotation_task.h"
 #include "palpate/study/export.h"
@@ -59,10 +60,7 @@ void writeDeviations(std::ostream& md, const SessionStore& store) {
 }
 
 void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw Error("cannot write '" + path + "' (disk full or read-only?)");
+  writeTextAtomically(path, text);
 }
 
 // When the filters left every metric row out: how many each filter took and the flag that

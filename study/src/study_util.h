@@ -36,5 +36,10 @@ std::string readFile(const std::string& path);  // throws palpate::Error
 // The probes of `ids` among `all`, in the order of `ids` (a grasp without a probe is left out).
 std::vector<ProbeResult> probesOfIds(const std::vector<ProbeResult>& all,
                                      const std::vector<int>& ids);
+// Levenshtein distance (insertions, deletions, substitutions of bytes).
+std::size_t editDistance(const std::string& a, const std::string& b);
+// The candidate nearest to `text` by editDistance when it is at most a third of the text's length
+// away (at least 2), "" otherwise: the suggestion for a misspelt name.
+std::string nearestName(const std::string& text, const std::vector<std::string>& candidates);
 
 }  // namespace palpate::study::detail
