@@ -54,6 +54,8 @@ TEST(CloudView, ShadesTheSurfaceThroughItsNormals) {
   ShownView s(0);
   ASSERT_TRUE(s.view->glAvailable()) << s.view->unavailableReason().toStdString();
   EXPECT_TRUE(s.view->scene()->surfaceShading());
+  // The points' shading (a surface, the default style, is always lit).
+  s.view->setObjectStyle(ObjectStyle::kPoints);
   for (const bool own_normals : {true, false}) {
     const CloudPtr cloud = sphereCloud(6000);
     for (PointT& p : *cloud) {
