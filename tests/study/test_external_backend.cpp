@@ -490,6 +490,23 @@ TEST_F(ExternalBackend, PlanHasPosesWidthsAndOrder) {
   EXPECT_EQ(w.plan.trial_key, "T" + std::to_string(w.trial));
 }
 
+// The runner is asked for the study's squeeze force (method.probe.squeeze_force_n), as the
+// simulator uses it, not the probe's built-in 20 N.
+TEST_F(ExternalBackend, ThePlansForceIsTheStudysSqueezeForce) {
+  TempDir dir;
+  std::string yaml = studyYaml();
+  const std::string method = "method:\n  selection: {n_per_pose: 3}\n";
+  ASSERT_NE(yaml.find(method), std::string::npos);
+  yaml.replace(yaml.find(method), method.size(),
+               "method:\n  selection: {n_per_pose: 3}\n  probe: {squeeze_force_n: 60}\n");
+  const StudyDefinition def = loadStudyDefinition(testing::writeFile(dir / "study.yaml", yaml));
+  EXPECT_DOUBLE_EQ(externalBackendParams(def).probe.squeeze_force, 60.0);
+  SimTrialBackend sim(def, simBackendParams(def));
+  const WaitingTrial w = firstWaitingTrial(dir, def, sim, dir / "probes");
+  ASSERT_FALSE(w.plan.grasps.empty());
+  for (const PlannedGrasp& g : w.plan.grasps) EXPECT_DOUBLE_EQ(g.force_n, 60.0);
+}
+
 // A run that stops to wait for its runner exits 75 (EX_TEMPFAIL), records no fault, and `study
 // status` names the trial and its plan; the plan's probes_dir is absolute although palpate was
 // started with relative paths, so a runner started in any folder writes where palpate looks.
