@@ -485,7 +485,10 @@ void saveCloud(const std::string& path, const Cloud& cloud, const CloudGrid& gri
         rc = pcl::io::savePLYFileBinary(tmp, cloud);
       }
     } catch (const pcl::PCLException& e) {
-      throw Error(e.what());
+      // PCL's text names its own function ("Error during raw_fallocate ()!"); the system's
+      // reason (File too large, No space left on device) is what the user can act on.
+      const int err = errno;
+      throw Error(err ? std::strerror(err) : e.what());
     }
     if (rc < 0) throw Error(errno ? std::strerror(errno) : "the PCL writer failed");
   });
