@@ -15,6 +15,12 @@ foreach(_src ${_benches})
   if(_name MATCHES "^bench_(picking|annotation_brush)$")
     target_link_libraries(${_name} PRIVATE palpate::widgets Qt5::Test)
   endif()
+  if(_name STREQUAL "bench_picking")
+    # It drives the live widget's render window (frame timing) through VTK itself; core no longer
+    # passes VTK's include paths along (docs/architecture.md "The two executables").
+    find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore RenderingCore)
+    target_link_libraries(${_name} PRIVATE VTK::CommonCore VTK::RenderingCore)
+  endif()
 endforeach()
 
 # Not a benchmark: image measures of the subject view's screenshots (docs/subject_view.md).

@@ -84,14 +84,18 @@ void openWindow(MainWindow& w) {
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
   QSignalSpy ran(&w, &MainWindow::autoRunDone);
   w.start();
-  if (w.autoRunning()) ASSERT_TRUE(ran.wait(kJobMs) || !ran.isEmpty());
+  if (w.autoRunning()) {
+    ASSERT_TRUE(ran.wait(kJobMs) || !ran.isEmpty());
+  }
   QTest::qWait(50);
 }
 
 void handToSubject(MainWindow& w) {
   QSignalSpy ready(w.study(), &StudyController::sceneReady);
   w.operatorPanel()->handButton()->click();
-  if (!w.subjectMode()) ASSERT_TRUE(ready.wait(kJobMs));
+  if (!w.subjectMode()) {
+    ASSERT_TRUE(ready.wait(kJobMs));
+  }
   QTest::qWait(50);  // the camera is set once laid out
   ASSERT_TRUE(w.subjectMode());
 }
