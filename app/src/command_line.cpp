@@ -1,8 +1,12 @@
 #include "command_line.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <new>
 #include <string>
@@ -38,6 +42,37 @@ int outOfMemory() {
   return 2;
 }
 
+// An out-of-memory that no handler caught: thrown inside a parallel region before its failure
+// guard, or while another exception unwound. It ends the process with the same message (exit 2)
+// instead of "terminate called after throwing std::bad_alloc"; written without allocating.
+[[noreturn]] void terminateHandler() {
+  bool bad_alloc = false;
+  if (const std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+      bad_alloc = true;
+    } catch (...) {
+    }
+  }
+  if (!bad_alloc) std::abort();
+  rlimit as{};
+  const bool limited = getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY;
+  char text[400];
+  const int n = std::snprintf(
+      text, sizeof text,
+      "palpate: out of memory%s%llu MB%s; the input is too large for this machine: downsample "
+      "or crop the cloud, ask for fewer samples, or free memory%s\n",
+      limited ? " (this process may map at most " : "",
+      limited ? static_cast<unsigned long long>(as.rlim_cur / 1000000) : 0ULL,
+      limited ? " (ulimit -v))" : "", limited ? " (or raise the ulimit)" : "");
+  if (n > 0) {
+    const ssize_t ignored = ::write(2, text, std::min(static_cast<std::size_t>(n), sizeof text));
+    (void)ignored;
+  }
+  std::_Exit(2);
+}
+
 // Bad command line (unknown flag, missing option, a value of the wrong type or out of range, a
 // missing file): exit code 2 like every other bad input, with the remedy.
 int badCommandLine(const CLI::App& app, const CLI::ParseError& e) {
@@ -55,6 +90,7 @@ int badCommandLine(const CLI::App& app, const CLI::ParseError& e) {
 
 int runCommandLine(int argc, char** argv,
                    const std::function<int(const CLI::App&)>& no_subcommand) {
+  std::set_terminate(terminateHandler);
   CLI::App app{
       "Palpate: tactile saliency, tactile grasp poses and human-baseline pilot studies of robotic "
       "tactile data acquisition (Jain, Corcodel, van Baar, MERL)."};

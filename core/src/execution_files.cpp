@@ -467,7 +467,12 @@ ProbeFolder readProbeFolder(const std::string& dir, const ExecutionPlan& plan,
   if (fs::is_directory(dir, ec)) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
-      if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+      // A name that starts with a dot is a file being written (the atomic writers' temporary
+      // names, docs/external_runner.md): it is read once it is renamed.
+      const bool hidden = e.path().filename().string().rfind('.', 0) == 0;
+      if (e.is_regular_file() && e.path().extension() == ".json" && !hidden) {
+        files.push_back(e.path());
+      }
     }
     if (ec) throw Error("cannot list the probe folder '" + dir + "': " + ec.message());
     std::sort(files.begin(), files.end());

@@ -343,7 +343,8 @@ TEST(CsvField, QuotesWhatWouldBreakARow) {
   EXPECT_EQ(csvField("a,b"), "\"a,b\"");
   EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
   EXPECT_EQ(csvField("line\nbreak"), "\"line\nbreak\"");
-  EXPECT_EQ(csvField("carriage\rreturn"), "\"carriage\rreturn\"");
+  // Other control characters are escaped (docs/robustness.md S7), so no raw CR reaches a file.
+  EXPECT_EQ(csvField("carriage\rreturn"), "carriage\\u000dreturn");
 }
 
 }  // namespace

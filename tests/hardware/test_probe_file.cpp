@@ -92,7 +92,7 @@ TEST(ProbeFile, AFaultStaysAFaultAndIsMissingWithItsReasonInTheTactileFigures) {
   const TactileComparison c = compareTactile(m, human, algorithm, {o}, {good.observation});
   ASSERT_EQ(c.matches.size(), 1u);
   EXPECT_TRUE(std::isnan(c.matches[0].cosine));
-  EXPECT_THAT(c.matches[0].missing_reason, HasSubstr("human probe faulted at approach"));
+  EXPECT_THAT(c.matches[0].missing_reason, HasSubstr("human probe faulted at pre_grasp"));
   EXPECT_TRUE(std::isnan(c.human_probes[0].entropy.probe));
   EXPECT_THAT(c.human_probes[0].missing_reason, HasSubstr("workspace"));
   EXPECT_TRUE(std::isfinite(c.algorithm_probes[0].entropy.probe));

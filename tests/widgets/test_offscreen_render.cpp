@@ -108,6 +108,7 @@ TEST(OffscreenRender, LabelLayersUseThePaletteExactlyAndGreyForNoLabel) {
   o.layer = ColorLayer::kRegions;
   o.point_size = 4;
   o.depth_shading = false;  // the palette's exact colours (eye-dome lighting shades them)
+  o.style = ObjectStyle::kPoints;  // unlit points (a surface is lit by the headlight)
   const RenderedImage img = renderOffscreen(content, o);
   EXPECT_TRUE(hasPixel(img, kNoLabelGrey));
   for (int l : {4, 5, 6, 7}) EXPECT_TRUE(hasPixel(img, labelColour(l))) << l;  // upper half

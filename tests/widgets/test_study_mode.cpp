@@ -160,16 +160,17 @@ TEST(StudyMode, SubjectClicksAreCommittedToTheStoreInOrder) {
   }
   const Pose camera = cameraToPose(view.cameraPose());
 
-  // Glyphs whose projected centre picks themselves (in a dense pool some are hidden by others).
-  const ViewProjection proj = view.projection();
+  // Marks a click picks (only marks are targets, never a grasp's origin between its dots:
+  // docs/subject_view.md), where --markers-out lists them; image pixels to widget pixels.
+  QWidget* frame_widget = view.renderWidget();
+  const double sx = static_cast<double>(view.grabFrame().width()) / frame_widget->width();
   std::vector<std::pair<int, QPoint>> targets;
-  for (int row = 0; row < model.rowCount() && static_cast<int>(targets.size()) < n_a; ++row) {
-    Eigen::Vector2d px;
-    double depth = 0;
-    if (!proj.project(model.grasps()[row].position(), px, depth)) continue;
-    const QPoint p(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
-    if (p.x() < 5 || p.y() < 5 || p.x() > view.width() - 5 || p.y() > view.height() - 5) continue;
-    if (view.pickAt(p).index == row) targets.push_back({row, p});
+  for (const auto& t : view.markTargets()) {
+    if (static_cast<int>(targets.size()) >= n_a) break;
+    if (!t.clickable) continue;
+    const QPoint p(static_cast<int>(std::lround(t.pixel.x() / sx)),
+                   static_cast<int>(std::lround(t.pixel.y() / sx)));
+    if (view.pickAt(p).index == t.row) targets.push_back({t.row, p});
   }
   ASSERT_EQ(static_cast<int>(targets.size()), n_a) << "not enough clickable glyphs in view";
 
