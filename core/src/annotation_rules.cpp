@@ -46,31 +46,6 @@ PointLabels normalEdges(const Cloud& cloud, const Normals& normals,
 
 }  // namespace
 
-const char* toString(AnnotationRule rule) {
-  switch (rule) {
-    case AnnotationRule::kCurvatureDecile:
-      return "curvature_decile";
-    case AnnotationRule::kNormalEdges:
-      return "normal_edges";
-  }
-  return "?";
-}
-
-const std::vector<AnnotationRule>& allAnnotationRules() {
-  static const std::vector<AnnotationRule> rules{AnnotationRule::kCurvatureDecile,
-                                                 AnnotationRule::kNormalEdges};
-  return rules;
-}
-
-AnnotationRule annotationRuleFromString(const std::string& text) {
-  std::string names;
-  for (AnnotationRule r : allAnnotationRules()) {
-    if (text == toString(r)) return r;
-    names += std::string(names.empty() ? "" : ", ") + toString(r);
-  }
-  throw Error("unknown annotation rule '" + text + "'; use one of " + names);
-}
-
 PointLabels scriptedAnnotation(const Cloud& cloud, AnnotationRule rule,
                                const AnnotationRuleParams& params) {
   if (params.k < 1 || params.k > 50) {

@@ -38,7 +38,7 @@ palpate_fuzz_library(palpate_fuzz_core
   SOURCES ${_src}/core/src/error.cpp ${_src}/core/src/types.cpp ${_src}/core/src/cloud_io.cpp
           ${_src}/core/src/cloud_file_check.cpp ${_src}/core/src/grasp_pool_io.cpp
           ${_src}/core/src/system_limits.cpp ${_src}/core/src/json_files.cpp
-          ${_src}/core/src/safe_files.cpp
+          ${_src}/core/src/safe_files.cpp ${_src}/core/src/cloud_grid.cpp
   INCLUDES ${_src}/core/include ${_src}/core/src ${CMAKE_CURRENT_BINARY_DIR}/include
   LINK palpate_fuzz_pcl Eigen3::Eigen nlohmann_json::nlohmann_json)
 # The external runner's files: plan.json and probe files (palpate_core subset).
@@ -55,6 +55,7 @@ palpate_fuzz_library(palpate_fuzz_hardware
 # reader, pose files and the Kinova camera's parameters, without its GStreamer driver).
 palpate_fuzz_library(palpate_fuzz_study
   SOURCES ${_src}/study/src/study_definition.cpp ${_src}/study/src/study_util.cpp
+          ${_src}/study/src/analysis_settings.cpp ${_src}/core/src/annotation_rule_names.cpp
           ${_src}/study/src/camera_settings.cpp
           ${_src}/core/src/method_params.cpp ${_src}/core/src/selection.cpp
           ${_src}/core/src/rotation_metrics.cpp ${_src}/core/src/camera_file.cpp
