@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "annotation_store_internal.h"
+#include "number_text.h"
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/study/annotation_task.h"
@@ -20,20 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Shortest text that reads back as the same double ("" for NaN: a missing value).
-std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "–";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+using detail::fixed;
+using detail::num;
 
 // The random baseline's seed of a scene: the study seed and the scene only.
 std::uint64_t sceneSeed(std::uint64_t study_seed, int object_index, int trial_index) {

@@ -20,6 +20,7 @@
 #include "palpate/core/version.h"
 #include "palpate/study/annotation_task.h"
 #include "palpate/study/subject_record.h"
+#include "number_text.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -28,14 +29,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::num;
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string cell(const SqlValue& v) {
   if (std::holds_alternative<std::nullptr_t>(v)) return "";

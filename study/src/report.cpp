@@ -17,6 +17,7 @@
 #include "palpate/study/export.h"
 #include "palpate/study/informativeness.h"
 #include "palpate/study/subject_record.h"
+#include "number_text.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -25,19 +26,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double v, int precision = 17) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-  return buf;
-}
-
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "–";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+using detail::fixed;
+using detail::num;
 
 // Trials whose selection was interrupted (the operator took the view from the subject), with the
 // times; every trial, included in the tables or not (subject_record.h).

@@ -17,9 +17,11 @@ extern char** environ;
 
 namespace palpate::study::testing {
 
-// Starts the palpate binary with `args`, output to /dev/null. Returns its pid.
-inline pid_t spawnPalpate(const std::vector<std::string>& args, const std::string& output = "/dev/null") {
-  std::vector<std::string> all{PALPATE_BINARY};
+// Starts `program` (found on PATH when it has no slash) with `args`, its standard output and
+// error to `output`. Returns its pid, -1 when it could not start.
+inline pid_t spawnProgram(const std::string& program, const std::vector<std::string>& args,
+                          const std::string& output) {
+  std::vector<std::string> all{program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
@@ -29,9 +31,14 @@ inline pid_t spawnPalpate(const std::vector<std::string>& args, const std::strin
   posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, PALPATE_BINARY, &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   return rc == 0 ? pid : -1;
+}
+
+// Starts the palpate binary with `args`, output to /dev/null. Returns its pid.
+inline pid_t spawnPalpate(const std::vector<std::string>& args, const std::string& output = "/dev/null") {
+  return spawnProgram(PALPATE_BINARY, args, output);
 }
 
 inline int waitExit(pid_t pid) {

@@ -49,19 +49,9 @@ std::string readText(const std::string& path) {
 
 // python3 RUNNER ARGS, output to `log`.
 pid_t spawnRunner(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<std::string> all{"python3", kRunner};
+  std::vector<std::string> all{kRunner};
   all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, "python3", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  return rc == 0 ? pid : -1;
+  return testing::spawnProgram("python3", all, log);
 }
 
 void killAndReap(pid_t pid) {
