@@ -47,6 +47,7 @@ endif()
 # Every executable records only the shared libraries it uses (a library listed for one command's
 # sake costs every command its load time otherwise; docs/architecture.md "The two executables").
 add_link_options(LINKER:--as-needed)
+include(GNUInstallDirs)
 include(cmake/PalpateHelpers.cmake)
 include(cmake/PalpateDependencies.cmake)
 

@@ -34,6 +34,7 @@ target_link_libraries(palpate PRIVATE palpate_app_common palpate::core palpate::
                       palpate::study palpate::study_external palpate::hardware_sim
                       palpate::study_sim)
 palpate_target_defaults(palpate)
+add_dependencies(palpate palpate_pcl_compute)  # loaded from beside it on first use
 install(TARGETS palpate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(PALPATE_BUILD_GUI)

@@ -23,3 +23,13 @@ function(palpate_add_library name alias)
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   palpate_target_defaults(${name})
 endfunction()
+
+# The PCL module (core/pcl_compute, docs/architecture.md "The two executables") linked into a
+# program that does not sit beside it (the tests and benchmarks): recorded as needed although core
+# refers to it only weakly, so core finds it in the process instead of on disk.
+set(CMAKE_LINK_LIBRARY_USING_palpate_no_as_needed
+    "LINKER:--push-state,--no-as-needed" "<LINK_ITEM>" "LINKER:--pop-state")
+set(CMAKE_LINK_LIBRARY_USING_palpate_no_as_needed_SUPPORTED TRUE)
+function(palpate_link_pcl_compute target)
+  target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:palpate_no_as_needed,palpate_pcl_compute>")
+endfunction()

@@ -4,5 +4,11 @@ palpate_add_library(palpate_core palpate::core)
 target_include_directories(palpate_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(palpate_core
   PUBLIC palpate_pcl Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
-target_include_directories(palpate_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  PRIVATE OpenMP::OpenMP_CXX)
+# The convex hull's qhull, which pcl::ConvexHull instantiated in scene.cpp calls (PCL_NO_PRECOMPILE).
+find_library(PALPATE_QHULL_LIBRARY NAMES qhull_r REQUIRED)
+target_link_libraries(palpate_core PRIVATE ${PALPATE_QHULL_LIBRARY})
+# The loader of the PCL module (src/pcl_compute.cpp) looks in the installed library folder.
+target_compile_definitions(palpate_core PRIVATE PALPATE_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(palpate_core PRIVATE ${CMAKE_DL_LIBS})
+add_subdirectory(pcl_compute)

@@ -5,7 +5,8 @@
 palpate_add_library(palpate_hardware palpate::hardware)
 target_link_libraries(palpate_hardware
   PUBLIC palpate::core
-  PRIVATE palpate::kdl palpate::modbus palpate::gstreamer ${OpenCV_LIBS} Threads::Threads
+  PRIVATE palpate::kdl palpate::modbus palpate::gstreamer opencv_core opencv_imgproc PNG::PNG
+          Threads::Threads
           OpenMP::OpenMP_CXX)
 target_include_directories(palpate_hardware SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -29,6 +29,7 @@ function(palpate_add_test_suite lib)
     PALPATE_TEST_DATA="${PALPATE_TEST_DATA}" PALPATE_SAMPLES="${PALPATE_SAMPLES}"
     PALPATE_BINARY="$<TARGET_FILE:palpate>")
   palpate_target_defaults(${_target})
+  palpate_link_pcl_compute(${_target})
   add_dependencies(${_target} palpate)  # CLI tests run the executable
   gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${lib})
   if(A_SLOW)

@@ -1,3 +1,6 @@
+// PCL's templates used here are instantiated in this file, not loaded from PCL's compute
+// libraries (docs/architecture.md "The two executables": what each command loads).
+#define PCL_NO_PRECOMPILE
 #include "convexity_segmentation.h"
 
 #include <algorithm>
@@ -6,10 +9,10 @@
 #include <map>
 
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/lccp_segmentation.h>
-#include <pcl/segmentation/supervoxel_clustering.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+
+#include "pcl_compute.h"
 
 namespace palpate::detail {
 namespace {
@@ -184,12 +187,10 @@ pcl::PointCloud<Xyz>::Ptr inCameraFrame(const Cloud& cloud, const std::vector<in
   return xyz;
 }
 
-// PCL's supervoxels of the cluster and LCCP's segments of them: segment ids compacted to
-// 0..m-1, in the order of LCCP's labels.
+// PCL's supervoxels of the cluster and LCCP's segments of them (through the PCL module,
+// pcl_compute.h): segment ids compacted to 0..m-1, in the order of LCCP's labels.
 struct ConvexPatches {
-  std::map<std::uint32_t, pcl::Supervoxel<Xyz>::Ptr> supervoxels;
-  std::multimap<std::uint32_t, std::uint32_t> adjacency;
-  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled;  // each point's supervoxel (0: none)
+  ConvexPatchData data;
   std::map<std::uint32_t, std::uint32_t> segment_of_supervoxel;
   std::map<std::uint32_t, int> compact;
   int m = 0;
@@ -199,37 +200,26 @@ struct ConvexPatches {
   }
 };
 
-// PCL's supervoxels (VCCS) of the cluster, their adjacency and each point's label. Voxels of one
-// size in metres at every depth: PCL's single-camera transform (voxels growing with depth) is
-// off, so a 7.5 mm voxel means the same on a Kinect scene and a RealSense crop.
-void vccsSupervoxels(const pcl::PointCloud<Xyz>::Ptr& xyz, const ConvexityParams& params,
-                     ConvexPatches& patches) {
-  pcl::SupervoxelClustering<Xyz> vccs(static_cast<float>(params.voxel),
-                                      static_cast<float>(params.seed));
-  vccs.setUseSingleCameraTransform(false);
-  vccs.setInputCloud(xyz);
-  vccs.setColorImportance(kColourImportance);
-  vccs.setSpatialImportance(kSpatialImportance);
-  vccs.setNormalImportance(kNormalImportance);
-  vccs.extract(patches.supervoxels);
-  if (patches.supervoxels.size() < 2) return;
-  vccs.getSupervoxelAdjacency(patches.adjacency);
-  patches.labelled = vccs.getLabeledCloud();
-}
-
-// LCCP's convexity segmentation of the supervoxels (merging is ours, below).
-void lccpSegments(const ConvexityParams& params, ConvexPatches& patches) {
-  pcl::LCCPSegmentation<Xyz> lccp;
-  lccp.setConcavityToleranceThreshold(static_cast<float>(params.tolerance_deg));
-  lccp.setSanityCheck(params.sanity_check);
-  lccp.setKFactor(0);
-  lccp.setSmoothnessCheck(false, static_cast<float>(params.voxel), static_cast<float>(params.seed));
-  lccp.setMinSegmentSize(0);  // fragments are merged below
-  lccp.setInputSupervoxels(patches.supervoxels, patches.adjacency);
-  lccp.segment();
-  lccp.getSupervoxelToSegmentMap(patches.segment_of_supervoxel);
+// PCL's supervoxels (VCCS) of the cluster, their adjacency, each point's label and LCCP's
+// convexity segments of them (merging is ours, below). Voxels of one size in metres at every
+// depth (PCL's single-camera transform is off), so a 7.5 mm voxel means the same on a Kinect scene
+// and a RealSense crop.
+ConvexPatches convexPatches(const pcl::PointCloud<Xyz>::Ptr& xyz, const ConvexityParams& params) {
+  ConvexPatchParams p;
+  p.voxel = static_cast<float>(params.voxel);
+  p.seed = static_cast<float>(params.seed);
+  p.colour_importance = kColourImportance;
+  p.spatial_importance = kSpatialImportance;
+  p.normal_importance = kNormalImportance;
+  p.tolerance_deg = static_cast<float>(params.tolerance_deg);
+  p.sanity_check = params.sanity_check;
+  ConvexPatches patches;
+  patches.data = pclCompute().convex_patches(xyz, p);
+  patches.segment_of_supervoxel.insert(patches.data.segment_of_supervoxel.begin(),
+                                       patches.data.segment_of_supervoxel.end());
   for (const auto& entry : patches.segment_of_supervoxel) patches.compact.emplace(entry.second, 0);
   for (auto& entry : patches.compact) entry.second = patches.m++;
+  return patches;
 }
 
 // Each point's segment; points outside every supervoxel take their nearest labelled point's.
@@ -240,7 +230,7 @@ std::vector<int> pointSegments(const pcl::PointCloud<Xyz>::Ptr& xyz, const Conve
   pcl::PointCloud<Xyz>::Ptr with_label(new pcl::PointCloud<Xyz>);
   std::vector<int> with_label_segment;
   for (int k = 0; k < n; ++k) {
-    const std::uint32_t label = (*patches.labelled)[k].label;
+    const std::uint32_t label = patches.data.point_supervoxel[k];
     if (label != 0) segment[k] = patches.segmentOf(label);
     if (segment[k] >= 0) {
       with_label->push_back((*xyz)[k]);
@@ -275,11 +265,11 @@ std::vector<std::vector<int>> mergedParts(const Cloud& cloud, const std::vector<
     const Eigen::Vector3d v = cloud[members[k]].getVector3fMap().cast<double>();
     graph.addPoint(segment[k], static_cast<int>(k), up.dot(v) + params.table[3]);
   }
-  for (const auto& entry : patches.supervoxels) {
-    const int s = patches.segmentOf(entry.first);
+  for (const std::uint32_t supervoxel : patches.data.supervoxels) {
+    const int s = patches.segmentOf(supervoxel);
     if (s >= 0) graph.addSupervoxel(s);
   }
-  for (const auto& [a, b] : patches.adjacency) {
+  for (const auto& [a, b] : patches.data.adjacency) {
     const int sa = patches.segmentOf(a), sb = patches.segmentOf(b);
     if (sa >= 0 && sb >= 0) graph.addAdjacency(sa, sb);
   }
@@ -305,11 +295,8 @@ std::vector<std::vector<int>> convexSegments(const CloudConstPtr& cloud,
   std::vector<int> members(cluster);
   std::sort(members.begin(), members.end());
   const pcl::PointCloud<Xyz>::Ptr xyz = inCameraFrame(*cloud, members, params);
-  ConvexPatches patches;
-  vccsSupervoxels(xyz, params, patches);
-  if (patches.supervoxels.size() < 2) return {members};
-  lccpSegments(params, patches);
-  if (patches.m < 2) return {members};
+  const ConvexPatches patches = convexPatches(xyz, params);
+  if (patches.data.supervoxels.size() < 2 || patches.m < 2) return {members};
   const std::vector<int> segment = pointSegments(xyz, patches);
   if (segment.empty()) return {members};
   return mergedParts(*cloud, members, *xyz, segment, patches, params);

@@ -1,3 +1,6 @@
+// PCL's templates used here are instantiated in this file, not loaded from PCL's compute
+// libraries (docs/architecture.md "The two executables": what each command loads).
+#define PCL_NO_PRECOMPILE
 #include "palpate/core/scene.h"
 
 #include <algorithm>

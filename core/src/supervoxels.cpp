@@ -3,6 +3,9 @@
 // constrained growth through the adjacency graph by eq. 2, centres updated and refined, and every
 // voxel labelled.
 
+// PCL's templates used here are instantiated in this file, not loaded from PCL's compute
+// libraries (docs/architecture.md "The two executables": what each command loads).
+#define PCL_NO_PRECOMPILE
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -7,10 +7,8 @@
 #include <sstream>
 #include <utility>
 
-#include <pcl/features/vfh.h>
-#include <pcl/search/kdtree.h>
-
 #include "palpate/core/error.h"
+#include "pcl_compute.h"
 
 namespace palpate {
 namespace {
@@ -45,16 +43,12 @@ std::array<float, kVfhBins> computeVfh(const pcl::PointCloud<pcl::PointNormal>& 
       throw Error("VFH: patch point " + std::to_string(i) + " or its normal is not finite");
     }
   }
-  // VFHEstimation reads points and normals from separate clouds; PointNormal serves as both.
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointNormal>>(patch);
-  cloud->is_dense = true;
-  pcl::VFHEstimation<pcl::PointNormal, pcl::PointNormal, pcl::VFHSignature308> vfh;
-  vfh.setInputCloud(cloud);
-  vfh.setInputNormals(cloud);
-  // VFH uses no neighbourhoods (every point is paired with the centroid), but Feature requires a
-  // search method.
-  vfh.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointNormal>>());
-  vfh.setViewPoint(viewpoint.x(), viewpoint.y(), viewpoint.z());
+  // VFHEstimation (in the PCL module, pcl_compute.h) reads points and normals from separate
+  // clouds; PointNormal serves as both.
+  detail::VfhInput in;
+  in.cloud = std::make_shared<pcl::PointCloud<pcl::PointNormal>>(patch);
+  in.cloud->is_dense = true;
+  in.viewpoint = viewpoint;
   // PCL 1.13 subtracts its own centroid, which has w = 1, from the viewpoint (w = 0) before
   // normalizing, so the viewpoint direction is dominated by the -1 in w (for a patch 0.1 m below
   // the viewpoint it is (0, 0, 0.1, -1) / 1.005 and every normal falls in one wrong bin), and it
@@ -68,18 +62,12 @@ std::array<float, kVfhBins> computeVfh(const pcl::PointCloud<pcl::PointNormal>& 
   centroid /= static_cast<float>(patch.size());
   if (mean_normal.norm() < 1e-6f) throw Error("VFH: the patch normals cancel out");
   mean_normal.normalize();
-  vfh.setUseGivenCentroid(true);
-  vfh.setCentroidToUse(centroid);
-  vfh.setUseGivenNormal(true);
-  vfh.setNormalToUse(mean_normal);
-  vfh.setNormalizeBins(true);
-  vfh.setNormalizeDistance(normalize_distance);
-  vfh.setFillSizeComponent(fill_size_component);
-  pcl::PointCloud<pcl::VFHSignature308> out;
-  vfh.compute(out);
-  PALPATE_CHECK(out.size() == 1, "VFH: PCL returned " << out.size() << " signatures");
+  in.centroid = centroid;
+  in.mean_normal = mean_normal;
+  in.normalize_distance = normalize_distance;
+  in.fill_size_component = fill_size_component;
   std::array<float, kVfhBins> h;
-  std::copy(std::begin(out[0].histogram), std::end(out[0].histogram), h.begin());
+  PALPATE_CHECK(detail::pclCompute().vfh(in, h), "VFH: PCL returned no signature");
   return h;
 }
 

@@ -4,9 +4,10 @@
 #include <cmath>
 #include <numeric>
 #include <sstream>
+#include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <png.h>
 
 #include "palpate/core/error.h"
 
@@ -153,16 +154,30 @@ void writePressurePng(const std::string& path, const PressureFrame& f, double fu
     for (int c = 0; c < f.cols; ++c)
       grey.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(
           std::lround(255.0 * std::clamp(f.at(r, c) / full_scale, 0.0, 1.0)));
-  cv::Mat big, colour;
-  cv::resize(grey, big, cv::Size(f.cols * scale, f.rows * scale), 0, 0, cv::INTER_NEAREST);
-  cv::applyColorMap(big, colour, cv::COLORMAP_INFERNO);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, colour);
-  } catch (const cv::Exception& e) {
-    throw Error("cannot write the pressure image '" + path + "': " + e.what());
+  cv::Mat colour;  // BGR, one pixel per taxel
+  cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
+  // Each taxel as a scale x scale block, written with libpng's simplified API (not OpenCV's
+  // imgcodecs, which would load GDAL and 120 other libraries into every headless command:
+  // docs/architecture.md "The two executables").
+  const int width = f.cols * scale, height = f.rows * scale;
+  std::vector<png_byte> rgb(static_cast<std::size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const auto& bgr = colour.at<cv::Vec3b>(y / scale, x / scale);
+      png_byte* px = &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
+      px[0] = bgr[2], px[1] = bgr[1], px[2] = bgr[0];
+    }
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width);
+  image.height = static_cast<png_uint_32>(height);
+  image.format = PNG_FORMAT_RGB;
+  if (!png_image_write_to_file(&image, path.c_str(), 0, rgb.data(), 0, nullptr)) {
+    const std::string why = image.message[0] ? image.message : "unknown libpng error";
+    png_image_free(&image);
+    throw Error("cannot write the pressure image '" + path + "': " + why +
+                " (does the folder exist and is it writable?)");
   }
-  if (!ok) throw Error("cannot write the pressure image '" + path + "' (folder missing?)");
 }
 
 }  // namespace palpate::hw

@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+
+#include <sys/wait.h>
 
 #include "cli_runner.h"
 #include "temp_dir.h"
@@ -42,6 +45,12 @@ TEST(TwoExecutables, TheHeadlessPartLoadsNoQtAndNoVtkRendering) {
                           "libvtkRenderingAnnotation", "libQCustomPlot", "libpcl_visualization"}) {
     EXPECT_EQ(libs.find(gui), std::string::npos) << gui << " in:\n" << libs;
   }
+  // Nor PCL's segmentation and features libraries (the PCL module loads them when a command needs
+  // supervoxels, LCCP or VFH) or OpenCV's image codecs (GDAL and a hundred more).
+  for (const char* heavy : {"libpcl_segmentation", "libpcl_features", "libopencv_imgcodecs",
+                            "libgdal"}) {
+    EXPECT_EQ(libs.find(heavy), std::string::npos) << heavy << " in:\n" << libs;
+  }
   // What remains of VTK (and OpenCV's GLX) comes with libpcl_io and libopencv_core themselves
   // (docs/architecture.md "The two executables"); palpate names no VTK, GL or X library.
   const std::string direct = directLibraries(PALPATE_BINARY);
@@ -49,6 +58,43 @@ TEST(TwoExecutables, TheHeadlessPartLoadsNoQtAndNoVtkRendering) {
   for (const char* gui : {"libQt5", "libvtk", "libGL", "libX11", "libQCustomPlot"}) {
     EXPECT_EQ(direct.find(gui), std::string::npos) << gui << " in:\n" << direct;
   }
+}
+
+// Output of a shell command and its exit code.
+std::pair<int, std::string> shell(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen((command + " 2>&1 </dev/null").c_str(), "r");
+  if (!pipe) return {-1, out};
+  char buf[4096];
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(TwoExecutables, OnlyTheCommandsThatNeedThePclModuleLoadIt) {
+  const testing::TempDir tmp("palpate-no-module");
+  const fs::path alone = tmp.fsPath() / "palpate";
+  fs::copy_file(PALPATE_BINARY, alone);
+  const std::string samples = PALPATE_SAMPLES;
+  // A grasp pool needs neither supervoxels, LCCP nor VFH: it runs without the module.
+  const auto grasps = shell(alone.string() + " grasps '" + samples +
+                            "/objects/ycb/005_tomato_soup_can.ply' --on-table --max 210 --out '" +
+                            (tmp.fsPath() / "g").string() + "'");
+  EXPECT_EQ(grasps.first, 0) << grasps.second;
+  EXPECT_TRUE(fs::exists(tmp.fsPath() / "g" / "pool.json")) << grasps.second;
+  // Segmenting a scene does; without the module it says what is missing and the remedy.
+  const auto segment = shell(alone.string() + " segment '" + samples +
+                             "/scenes/pcl/table_scene_mug_stereo_textured.pcd' --out '" +
+                             (tmp.fsPath() / "s").string() + "'");
+  EXPECT_EQ(segment.first, 2) << segment.second;
+  EXPECT_NE(segment.second.find("libpalpate_pcl_compute.so"), std::string::npos) << segment.second;
+  EXPECT_NE(segment.second.find("reinstall Palpate"), std::string::npos) << segment.second;
+  // Beside its module (the build tree) the same command segments the scene.
+  const auto beside = shell(std::string(PALPATE_BINARY) + " segment '" + samples +
+                            "/scenes/pcl/table_scene_mug_stereo_textured.pcd' --out '" +
+                            (tmp.fsPath() / "s2").string() + "'");
+  EXPECT_EQ(beside.first, 0) << beside.second;
+  EXPECT_NE(beside.second.find("1 object(s) on the table"), std::string::npos) << beside.second;
 }
 
 #ifdef PALPATE_GUI_BINARY
