@@ -64,20 +64,8 @@ double number(const json& v, const std::string& key) {
   return v.get<double>();
 }
 
-}  // namespace
-
-hw::KinovaCameraParams cameraSettings(const json& section, const std::string& study_path) {
-  if (!section.is_object()) fail("", "expected a mapping (host, calibration, ...)");
-  for (const auto& item : section.items()) {
-    bool known = false;
-    std::string list;
-    for (const char* const* k = kKeys; *k; ++k) {
-      known = known || item.key() == *k;
-      list += std::string(list.empty() ? "" : ", ") + *k;
-    }
-    if (!known) fail(item.key(), "unknown key; the keys allowed here are: " + list);
-  }
-  hw::KinovaCameraParams p;
+// The two RTSP streams: from host (the arm's standard paths) or color_url and depth_url.
+void streamUrls(const json& section, hw::KinovaCameraParams& p) {
   const bool host = section.contains("host");
   const bool urls = section.contains("color_url") || section.contains("depth_url");
   if (host == urls) {
@@ -106,6 +94,23 @@ hw::KinovaCameraParams cameraSettings(const json& section, const std::string& st
     if (what.rfind("field 'camera", 0) == 0) throw;
     fail(host ? "host" : "color_url", what);
   }
+}
+
+}  // namespace
+
+hw::KinovaCameraParams cameraSettings(const json& section, const std::string& study_path) {
+  if (!section.is_object()) fail("", "expected a mapping (host, calibration, ...)");
+  for (const auto& item : section.items()) {
+    bool known = false;
+    std::string list;
+    for (const char* const* k = kKeys; *k; ++k) {
+      known = known || item.key() == *k;
+      list += std::string(list.empty() ? "" : ", ") + *k;
+    }
+    if (!known) fail(item.key(), "unknown key; the keys allowed here are: " + list);
+  }
+  hw::KinovaCameraParams p;
+  streamUrls(section, p);
   if (section.contains("calibration")) {
     const std::string file = pathIn(section.at("calibration"), "calibration", study_path);
     try {

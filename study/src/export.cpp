@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -166,142 +167,256 @@ nlohmann::json deviationsJson(const SessionStore& store, std::int64_t trial_id) 
 
 }  // namespace
 
+namespace {
+
+// The per-trial tables of the export (docs/study.md "Exports"), one row per trial, grasp, probe,
+// oracle probe and taxel, written by exportTrial.
+struct TrialTables {
+  CsvWriter trials, grasps, probes, oracle, taxels;
+  explicit TrialTables(const std::function<std::string(const char*)>& path)
+      : trials(path("trials.csv"),
+               {"participant", "subject_kind", "pilot", "object", "abbreviation", "trial",
+                "sequence", "status", "step", "skip_reason", "n_a", "capture_attempt", "seed",
+                "cloud_file", "cloud_checksum_fnv1a64", "cloud_points", "protocol_deviation"}),
+        grasps(path("grasps.csv"),
+               {"participant", "object", "trial", "set", "rank", "grasp_id", "x_m", "y_m", "z_m",
+                "qw", "qx", "qy", "qz", "width_m", "score", "antipodal", "approach_angle_rad",
+                "config_distance_rad", "reachable", "pad_coverage"}),
+        probes(path("probes.csv"),
+               {"participant", "object", "trial", "grasp_id", "sets", "ok", "fault", "fault_step",
+                "width_m", "pad0_peak_kpa", "pad0_mean_kpa", "pad0_contacts", "pad1_peak_kpa",
+                "pad1_mean_kpa", "pad1_contacts"}),
+        oracle(path("oracle_probes.csv"),
+               {"participant", "object", "trial", "grasp_id", "ok", "fault", "entropy_bits",
+                "pad0_entropy_bits", "pad1_entropy_bits", "pad0_contact_taxels",
+                "pad1_contact_taxels", "contact_area_m2"}),
+        taxels(path("taxels.csv"), {"participant", "object", "trial", "grasp_id", "pad", "row",
+                                    "col", "pressure_kpa"}) {}
+  void close() {
+    trials.close();
+    grasps.close();
+    probes.close();
+    taxels.close();
+    oracle.close();
+  }
+};
+
+// What one trial's rows share: who, which object, which trial (1-based).
+struct TrialKey {
+  std::string participant, object, trial;
+};
+
+// The trial's row of trials.csv and its entry of study.json without pool, sets and probes.
+nlohmann::json trialRecord(const SessionStore& store, const TrialRow& t, const std::string& abbr,
+                           bool pilot, CsvWriter& tw) {
+  const auto capture = store.currentCapture(t.id);
+  std::string rel_file;
+  if (capture) rel_file = fs::relative(capture->file, store.dir()).string();
+  tw.row({csvField(t.participant), t.subject_kind, pilot ? "1" : "0", csvField(t.object),
+          csvField(abbr), std::to_string(t.trial_index + 1), std::to_string(t.sequence),
+          toString(t.status), toString(t.step), csvField(t.skip_reason), std::to_string(t.n_a),
+          std::to_string(t.capture_attempt), std::to_string(t.seed), csvField(rel_file),
+          capture ? capture->checksum : "", capture ? std::to_string(capture->points) : "",
+          csvField(deviationText(store, t.id))});
+  nlohmann::json tj = {{"participant", t.participant},       {"subject_kind", t.subject_kind},
+                       {"subject_source", t.subject_source}, {"object", t.object},
+                       {"trial", t.trial_index + 1},         {"sequence", t.sequence},
+                       {"status", toString(t.status)},       {"step", toString(t.step)},
+                       {"skip_reason", t.skip_reason},       {"n_a", t.n_a},
+                       {"seed", std::to_string(t.seed)}};
+  tj["protocol_deviations"] = deviationsJson(store, t.id);
+  return tj;
+}
+
+void graspRow(const TrialKey& k, const std::string& set, int rank, const Grasp& g,
+              CsvWriter& gw) {
+  const Eigen::Vector3d p = g.position();
+  const Eigen::Quaterniond q = g.quaternion();
+  gw.row({csvField(k.participant), csvField(k.object), k.trial, set, std::to_string(rank),
+          std::to_string(g.id), num(p.x()), num(p.y()), num(p.z()), num(q.w()), num(q.x()),
+          num(q.y()), num(q.z()), num(g.width), num(g.scores.score), num(g.scores.antipodal),
+          num(g.scores.approach_angle), num(g.scores.config_distance), g.reachable ? "1" : "0",
+          num(g.scores.pad_coverage)});
+}
+
+// The pool's and every set's rows of grasps.csv; the sets and pool entries of study.json; the
+// sets each grasp belongs to.
+std::map<int, std::vector<std::string>> exportPoolAndSets(const SessionStore& store,
+                                                          const TrialRow& t, std::int64_t pool_id,
+                                                          const TrialKey& k, CsvWriter& gw,
+                                                          nlohmann::json& tj,
+                                                          ExportSummary& summary) {
+  const GraspPool pool = store.pool(pool_id);
+  std::map<int, const Grasp*> by_id;
+  for (const auto& g : pool.grasps) by_id[g.id] = &g;
+  for (const auto& g : pool.grasps) graspRow(k, "pool", -1, g, gw);
+  summary.grasps += pool.grasps.size();
+  std::map<int, std::vector<std::string>> sets_of;
+  nlohmann::json sets_json = nlohmann::json::object();
+  for (const auto& sel : store.selections(t.id)) {
+    for (std::size_t r = 0; r < sel.grasp_ids.size(); ++r) {
+      graspRow(k, sel.condition, static_cast<int>(r), *by_id.at(sel.grasp_ids[r]), gw);
+      ++summary.grasps;
+      sets_of[sel.grasp_ids[r]].push_back(sel.condition);
+    }
+    sets_json[sel.condition] = {{"grasp_ids", sel.grasp_ids}, {"details", sel.details}};
+  }
+  tj["sets"] = sets_json;
+  tj["pool"] = {{"grasps", pool.grasps.size()},
+                {"sampled", pool.stats.sampled},
+                {"feasible", pool.stats.feasible}};
+  return sets_of;
+}
+
+// One probe's row of probes.csv, its taxels' rows and its entry of study.json.
+nlohmann::json probeRecord(const ProbeResult& pr, const std::string& sets, const TrialKey& k,
+                           TrialTables& tables) {
+  std::vector<std::string> f{csvField(k.participant), csvField(k.object), k.trial,
+                             std::to_string(pr.grasp_id), sets, pr.ok ? "1" : "0",
+                             csvField(pr.fault), csvField(pr.fault_step), num(pr.width_m)};
+  nlohmann::json pj = {{"grasp_id", pr.grasp_id},
+                       {"ok", pr.ok},
+                       {"fault", pr.fault},
+                       {"width_m", std::isfinite(pr.width_m) ? nlohmann::json(pr.width_m)
+                                                             : nlohmann::json(nullptr)}};
+  for (int pad = 0; pad < 2; ++pad) {
+    const auto& m = pr.pads[pad].pressure_kpa;
+    f.push_back(num(pr.ok ? m.maxCoeff() : kNaN));
+    f.push_back(num(pr.ok ? m.mean() : kNaN));
+    f.push_back(std::to_string(pr.pads[pad].contact_points.size()));
+    pj["pad" + std::to_string(pad) + "_peak_kpa"] = pr.ok ? m.maxCoeff() : 0.0;
+    if (!pr.ok) continue;
+    for (int r = 0; r < m.rows(); ++r) {
+      for (int c = 0; c < m.cols(); ++c) {
+        tables.taxels.row({csvField(k.participant), csvField(k.object), k.trial,
+                           std::to_string(pr.grasp_id), std::to_string(pad), std::to_string(r),
+                           std::to_string(c), num(m(r, c))});
+      }
+    }
+  }
+  tables.probes.row(f);
+  return pj;
+}
+
+// Every row of one trial in the tables; its entry of study.json.
+nlohmann::json exportTrial(const SessionStore& store, const TrialRow& t, const std::string& abbr,
+                           bool pilot, TrialTables& tables, ExportSummary& summary) {
+  ++summary.trials;
+  const TrialKey k{t.participant, t.object, std::to_string(t.trial_index + 1)};
+  nlohmann::json tj = trialRecord(store, t, abbr, pilot, tables.trials);
+  const auto pool_id = store.currentPoolId(t.id);
+  if (!pool_id) return tj;
+  const auto sets_of = exportPoolAndSets(store, t, *pool_id, k, tables.grasps, tj, summary);
+  nlohmann::json probes_json = nlohmann::json::array();
+  for (const auto& pr : store.probes(t.id)) {
+    ++summary.probes;
+    std::string sets;
+    if (const auto it = sets_of.find(pr.grasp_id); it != sets_of.end()) {
+      for (const auto& s : it->second) sets += (sets.empty() ? "" : ";") + s;
+    }
+    probes_json.push_back(probeRecord(pr, sets, k, tables));
+  }
+  tj["probes"] = probes_json;
+  for (const OracleProbe& op : store.oracleProbes(t.id)) {
+    tables.oracle.row({csvField(k.participant), csvField(k.object), k.trial,
+                       std::to_string(op.grasp_id), op.ok ? "1" : "0", csvField(op.fault),
+                       num(op.entropy_bits), num(op.pad_entropy_bits[0]),
+                       num(op.pad_entropy_bits[1]), std::to_string(op.contact_taxels[0]),
+                       std::to_string(op.contact_taxels[1]), num(op.contact_area_m2)});
+  }
+  return tj;
+}
+
+// events.csv: every event of the store, in order. Returns the count.
+std::size_t exportEvents(const SessionStore& store, const std::string& file) {
+  CsvWriter ew(file, {"event_id", "participant", "object", "trial", "kind", "grasp_id",
+                      "payload_json", "wall_time", "mono_ns"});
+  const SqlTable ev = detail::StoreSql::query(
+      store,
+      "SELECT e.id, p.code, o.name, t.trial_index + 1, e.kind, e.grasp_id, e.payload_json, "
+      "e.wall_time, e.mono_ns FROM events e LEFT JOIN trials t ON t.id = e.trial_id LEFT JOIN "
+      "participants p ON p.id = t.participant_id LEFT JOIN objects o ON o.id = t.object_id "
+      "ORDER BY e.id");
+  std::size_t n = 0;
+  for (const auto& row : ev.rows) {
+    std::vector<std::string> f;
+    for (const auto& v : row) f.push_back(cell(v));
+    ew.row(f);
+    ++n;
+  }
+  ew.close();
+  return n;
+}
+
+// A query's rows as JSON objects keyed by column (NULL as null).
+nlohmann::json tableJson(const SessionStore& store, const std::string& sql) {
+  const SqlTable t = detail::StoreSql::query(store, sql);
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& row : t.rows) {
+    nlohmann::json o = nlohmann::json::object();
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      std::visit(
+          [&](const auto& v) {
+            using V = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<V, std::nullptr_t>) {
+              o[t.columns[c]] = nullptr;
+            } else {
+              o[t.columns[c]] = v;
+            }
+          },
+          row[c]);
+    }
+    a.push_back(o);
+  }
+  return a;
+}
+
+nlohmann::json metricsJson(const std::vector<MetricRecord>& metrics) {
+  auto opt = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : metrics) {
+    out.push_back({{"participant", r.participant},
+                   {"subject_kind", r.subject_kind},
+                   {"object", r.object},
+                   {"trial", r.trial},
+                   {"condition", r.condition},
+                   {"grasp_id", r.grasp_id},
+                   {"human_grasp_id", r.human_grasp_id},
+                   {"position_error_m", opt(r.position_error_m)},
+                   {"orientation_error_phi", opt(r.orientation_error_phi)},
+                   {"orientation_error_geodesic_rad", opt(r.orientation_error_geodesic_rad)},
+                   {"orientation_error_jaw_symmetric_rad",
+                    opt(r.orientation_error_jaw_symmetric_rad)},
+                   {"cosine_similarity", opt(r.cosine_similarity)},
+                   {"entropy_bits", opt(r.entropy_bits)},
+                   {"human_entropy_bits", opt(r.human_entropy_bits)},
+                   {"missing_reason", r.missing_reason}});
+  }
+  return out;
+}
+
+}  // namespace
+
 ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir) {
   ensureDir(out_dir);
   ExportSummary summary;
-  auto path = [&](const char* name) {
+  const std::function<std::string(const char*)> path = [&](const char* name) {
     const std::string p = fs::absolute(fs::path(out_dir) / name).string();
     summary.files.push_back(p);
     return p;
   };
-  const std::vector<TrialRow> trials = store.trials();
   const auto objects = loadObjectColumns(store);
   std::map<std::string, bool> pilot;
   for (const auto& p : store.participants()) pilot[p.code] = p.pilot;
 
   nlohmann::json trials_json = nlohmann::json::array();
   {
-    CsvWriter tw(path("trials.csv"),
-                 {"participant", "subject_kind", "pilot", "object", "abbreviation", "trial",
-                  "sequence", "status", "step", "skip_reason", "n_a", "capture_attempt", "seed",
-                  "cloud_file", "cloud_checksum_fnv1a64", "cloud_points", "protocol_deviation"});
-    CsvWriter gw(path("grasps.csv"),
-                 {"participant", "object", "trial", "set", "rank", "grasp_id", "x_m", "y_m", "z_m",
-                  "qw", "qx", "qy", "qz", "width_m", "score", "antipodal", "approach_angle_rad",
-                  "config_distance_rad", "reachable", "pad_coverage"});
-    CsvWriter pw(path("probes.csv"),
-                 {"participant", "object", "trial", "grasp_id", "sets", "ok", "fault", "fault_step",
-                  "width_m", "pad0_peak_kpa", "pad0_mean_kpa", "pad0_contacts", "pad1_peak_kpa",
-                  "pad1_mean_kpa", "pad1_contacts"});
-    CsvWriter ow(path("oracle_probes.csv"),
-                 {"participant", "object", "trial", "grasp_id", "ok", "fault", "entropy_bits",
-                  "pad0_entropy_bits", "pad1_entropy_bits", "pad0_contact_taxels",
-                  "pad1_contact_taxels", "contact_area_m2"});
-    CsvWriter xw(path("taxels.csv"), {"participant", "object", "trial", "grasp_id", "pad", "row",
-                                      "col", "pressure_kpa"});
-    for (const TrialRow& t : trials) {
-      ++summary.trials;
-      const std::string trial = std::to_string(t.trial_index + 1);
-      const std::string abbr = objects.at(t.object_index).abbreviation;
-      const auto capture = store.currentCapture(t.id);
-      std::string rel_file;
-      if (capture) rel_file = fs::relative(capture->file, store.dir()).string();
-      tw.row({csvField(t.participant), t.subject_kind, pilot[t.participant] ? "1" : "0",
-              csvField(t.object), csvField(abbr), trial, std::to_string(t.sequence), toString(t.status),
-              toString(t.step), csvField(t.skip_reason), std::to_string(t.n_a),
-              std::to_string(t.capture_attempt), std::to_string(t.seed), csvField(rel_file),
-              capture ? capture->checksum : "", capture ? std::to_string(capture->points) : "",
-              csvField(deviationText(store, t.id))});
-      nlohmann::json tj = {{"participant", t.participant},       {"subject_kind", t.subject_kind},
-                           {"subject_source", t.subject_source}, {"object", t.object},
-                           {"trial", t.trial_index + 1},         {"sequence", t.sequence},
-                           {"status", toString(t.status)},       {"step", toString(t.step)},
-                           {"skip_reason", t.skip_reason},       {"n_a", t.n_a},
-                           {"seed", std::to_string(t.seed)}};
-      tj["protocol_deviations"] = deviationsJson(store, t.id);
-      const auto pool_id = store.currentPoolId(t.id);
-      if (!pool_id) {
-        trials_json.push_back(tj);
-        continue;
-      }
-      const GraspPool pool = store.pool(*pool_id);
-      std::map<int, const Grasp*> by_id;
-      for (const auto& g : pool.grasps) by_id[g.id] = &g;
-      auto graspRow = [&](const std::string& set, int rank, const Grasp& g) {
-        const Eigen::Vector3d p = g.position();
-        const Eigen::Quaterniond q = g.quaternion();
-        gw.row({csvField(t.participant), csvField(t.object), trial, set, std::to_string(rank),
-                std::to_string(g.id), num(p.x()), num(p.y()), num(p.z()), num(q.w()), num(q.x()),
-                num(q.y()), num(q.z()), num(g.width), num(g.scores.score), num(g.scores.antipodal),
-                num(g.scores.approach_angle), num(g.scores.config_distance),
-                g.reachable ? "1" : "0", num(g.scores.pad_coverage)});
-        ++summary.grasps;
-      };
-      for (const auto& g : pool.grasps) graspRow("pool", -1, g);
-      std::map<int, std::vector<std::string>> sets_of;
-      nlohmann::json sets_json = nlohmann::json::object();
-      for (const auto& sel : store.selections(t.id)) {
-        for (std::size_t r = 0; r < sel.grasp_ids.size(); ++r) {
-          graspRow(sel.condition, static_cast<int>(r), *by_id.at(sel.grasp_ids[r]));
-          sets_of[sel.grasp_ids[r]].push_back(sel.condition);
-        }
-        sets_json[sel.condition] = {{"grasp_ids", sel.grasp_ids}, {"details", sel.details}};
-      }
-      tj["sets"] = sets_json;
-      tj["pool"] = {{"grasps", pool.grasps.size()},
-                    {"sampled", pool.stats.sampled},
-                    {"feasible", pool.stats.feasible}};
-      nlohmann::json probes_json = nlohmann::json::array();
-      for (const auto& pr : store.probes(t.id)) {
-        ++summary.probes;
-        std::string sets;
-        for (const auto& s : sets_of[pr.grasp_id]) sets += (sets.empty() ? "" : ";") + s;
-        std::vector<std::string> f{csvField(t.participant),
-                                   csvField(t.object),
-                                   trial,
-                                   std::to_string(pr.grasp_id),
-                                   sets,
-                                   pr.ok ? "1" : "0",
-                                   csvField(pr.fault),
-                                   csvField(pr.fault_step),
-                                   num(pr.width_m)};
-        nlohmann::json pj = {{"grasp_id", pr.grasp_id},
-                             {"ok", pr.ok},
-                             {"fault", pr.fault},
-                             {"width_m", std::isfinite(pr.width_m) ? nlohmann::json(pr.width_m)
-                                                                   : nlohmann::json(nullptr)}};
-        for (int pad = 0; pad < 2; ++pad) {
-          const auto& m = pr.pads[pad].pressure_kpa;
-          f.push_back(num(pr.ok ? m.maxCoeff() : kNaN));
-          f.push_back(num(pr.ok ? m.mean() : kNaN));
-          f.push_back(std::to_string(pr.pads[pad].contact_points.size()));
-          pj["pad" + std::to_string(pad) + "_peak_kpa"] = pr.ok ? m.maxCoeff() : 0.0;
-          if (!pr.ok) continue;
-          for (int r = 0; r < m.rows(); ++r) {
-            for (int c = 0; c < m.cols(); ++c) {
-              xw.row({csvField(t.participant), csvField(t.object), trial, std::to_string(pr.grasp_id),
-                      std::to_string(pad), std::to_string(r), std::to_string(c), num(m(r, c))});
-            }
-          }
-        }
-        pw.row(f);
-        probes_json.push_back(pj);
-      }
-      tj["probes"] = probes_json;
-      for (const OracleProbe& op : store.oracleProbes(t.id)) {
-        ow.row({csvField(t.participant), csvField(t.object), trial, std::to_string(op.grasp_id),
-                op.ok ? "1" : "0", csvField(op.fault), num(op.entropy_bits),
-                num(op.pad_entropy_bits[0]), num(op.pad_entropy_bits[1]),
-                std::to_string(op.contact_taxels[0]), std::to_string(op.contact_taxels[1]),
-                num(op.contact_area_m2)});
-      }
-      trials_json.push_back(tj);
+    TrialTables tables(path);
+    for (const TrialRow& t : store.trials()) {
+      trials_json.push_back(exportTrial(store, t, objects.at(t.object_index).abbreviation,
+                                        pilot[t.participant], tables, summary));
     }
-    tw.close();
-    gw.close();
-    pw.close();
-    xw.close();
-    ow.close();
+    tables.close();
   }
 
   const auto metrics = loadMetricRecords(store);
@@ -313,79 +428,19 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
     w.close();
   }
   summary.metrics = metrics.size();
+  summary.events = exportEvents(store, path("events.csv"));
 
-  {
-    CsvWriter ew(path("events.csv"), {"event_id", "participant", "object", "trial", "kind",
-                                      "grasp_id", "payload_json", "wall_time", "mono_ns"});
-    const SqlTable ev = detail::StoreSql::query(
-        store,
-        "SELECT e.id, p.code, o.name, t.trial_index + 1, e.kind, e.grasp_id, e.payload_json, "
-        "e.wall_time, e.mono_ns FROM events e LEFT JOIN trials t ON t.id = e.trial_id LEFT JOIN "
-        "participants p ON p.id = t.participant_id LEFT JOIN objects o ON o.id = t.object_id "
-        "ORDER BY e.id");
-    for (const auto& row : ev.rows) {
-      std::vector<std::string> f;
-      for (const auto& v : row) f.push_back(cell(v));
-      ew.row(f);
-      ++summary.events;
-    }
-    ew.close();
-  }
-
-  auto tableJson = [&](const std::string& sql) {
-    const SqlTable t = detail::StoreSql::query(store, sql);
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& row : t.rows) {
-      nlohmann::json o = nlohmann::json::object();
-      for (std::size_t c = 0; c < row.size(); ++c) {
-        std::visit(
-            [&](const auto& v) {
-              using V = std::decay_t<decltype(v)>;
-              if constexpr (std::is_same_v<V, std::nullptr_t>) {
-                o[t.columns[c]] = nullptr;
-              } else {
-                o[t.columns[c]] = v;
-              }
-            },
-            row[c]);
-      }
-      a.push_back(o);
-    }
-    return a;
-  };
-  nlohmann::json metrics_json = nlohmann::json::array();
-  for (const auto& r : metrics) {
-    auto opt = [](double v) {
-      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-    };
-    metrics_json.push_back(
-        {{"participant", r.participant},
-         {"subject_kind", r.subject_kind},
-         {"object", r.object},
-         {"trial", r.trial},
-         {"condition", r.condition},
-         {"grasp_id", r.grasp_id},
-         {"human_grasp_id", r.human_grasp_id},
-         {"position_error_m", opt(r.position_error_m)},
-         {"orientation_error_phi", opt(r.orientation_error_phi)},
-         {"orientation_error_geodesic_rad", opt(r.orientation_error_geodesic_rad)},
-         {"orientation_error_jaw_symmetric_rad", opt(r.orientation_error_jaw_symmetric_rad)},
-         {"cosine_similarity", opt(r.cosine_similarity)},
-         {"entropy_bits", opt(r.entropy_bits)},
-         {"human_entropy_bits", opt(r.human_entropy_bits)},
-         {"missing_reason", r.missing_reason}});
-  }
   nlohmann::json study = {
       {"exported_by", std::string("palpate ") + kVersion},
       {"schema_version", store.schemaVersion()},
-      {"study", tableJson("SELECT * FROM studies")},
-      {"sessions", tableJson("SELECT * FROM sessions ORDER BY id")},
-      {"objects", tableJson("SELECT position, name, abbreviation, mesh, capture FROM objects "
-                            "ORDER BY position")},
-      {"participants", tableJson("SELECT position, code, kind, script, pilot, object_order_json "
-                                 "FROM participants ORDER BY position")},
+      {"study", tableJson(store, "SELECT * FROM studies")},
+      {"sessions", tableJson(store, "SELECT * FROM sessions ORDER BY id")},
+      {"objects", tableJson(store, "SELECT position, name, abbreviation, mesh, capture FROM "
+                                   "objects ORDER BY position")},
+      {"participants", tableJson(store, "SELECT position, code, kind, script, pilot, "
+                                        "object_order_json FROM participants ORDER BY position")},
       {"trials", trials_json},
-      {"metrics", metrics_json}};
+      {"metrics", metricsJson(metrics)}};
   writeText(path("study.json"), study.dump(1) + "\n");
   writeText(path("README.md"), kReadme);
   const AnnotationExportSummary annotations = exportAnnotations(store, out_dir);  // if any

@@ -454,10 +454,8 @@ std::size_t firstInvalidUtf8(const std::string& text) {
   return std::string::npos;
 }
 
-}  // namespace
-
-StudyDefinition parseStudyDefinition(const std::string& text, const std::string& path) {
-  const Checker c(path);
+// A study file is UTF-8 text; the first stray byte is named with its line and column.
+void checkUtf8(const std::string& text, const std::string& path) {
   if (const std::size_t bad = firstInvalidUtf8(text); bad != std::string::npos) {
     const std::size_t line =
         1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + bad, '\n'));
@@ -468,6 +466,10 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
                 ") is not UTF-8 text; a study file must be UTF-8: save it as UTF-8 in your editor "
                 "(e.g. iconv -f latin1 -t utf-8) or remove the stray byte");
   }
+}
+
+// The file's YAML tree; syntax errors and nesting bombs as errors naming the line.
+YAML::Node loadYaml(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -479,17 +481,11 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   } catch (const YAML::ParserException& e) {
     throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) c.fail(root, "(top level)", "a study file is a YAML mapping");
-  std::size_t visited = 0;
-  checkTree(c, root, "", 0, visited, expandedNodeLimit(text));
-  c.onlyKeys(root, "",
-             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera",
-              "hand", "trials_per_object", "pose_randomization", "counterbalance", "conditions",
-              "objects", "participants", "method", "operation",
-              "tasks", "analysis"});
-  StudyDefinition def;
-  def.source_path = fs::absolute(path).lexically_normal().string();
-  def.source_text = text;
+  return root;
+}
+
+// palpate_study, title, seed, pilot and backend.
+void parseHeader(const Checker& c, const YAML::Node& root, StudyDefinition& def) {
   if (!root["palpate_study"]) {
     c.fail(root, "palpate_study", "missing; start the file with 'palpate_study: 1'");
   }
@@ -516,7 +512,11 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
       c.fail(root["backend"], "backend", "'" + b + "' must be sim or real");
     }
   }
-  if (root["operation"]) def.operation = parseOperation(c, root["operation"]);
+}
+
+// backend_params (kept as JSON, each key's line for later messages) and camera (checked by
+// cameraSettings, its message pointed at the key it names).
+void parseDevices(const Checker& c, const YAML::Node& root, StudyDefinition& def) {
   if (root["backend_params"]) {
     if (!root["backend_params"].IsMap())
       c.fail(root["backend_params"], "backend_params", "expected a mapping");
@@ -548,7 +548,10 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
       c.fail(key.IsDefined() ? key : root["camera"], field, msg);
     }
   }
-  if (root["hand"]) def.hand_geometry = c.existingFile(root["hand"], "hand", "hand geometry file");
+}
+
+// trials_per_object, pose_randomization and counterbalance.
+void parseTrialSettings(const Checker& c, const YAML::Node& root, StudyDefinition& def) {
   if (root["trials_per_object"]) {
     def.trials_per_object =
         c.scalar<int>(root["trials_per_object"], "trials_per_object", "an integer");
@@ -570,6 +573,11 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
              "'" + s + "' must be none or balanced_latin_square");
     }
   }
+}
+
+// conditions: known, unique, algorithm among them (it fixes n_a).
+void parseConditions(const Checker& c, const YAML::Node& root, const std::string& path,
+                     StudyDefinition& def) {
   if (root["conditions"]) {
     const YAML::Node& n = root["conditions"];
     if (!n.IsSequence() || n.size() == 0) {
@@ -595,19 +603,11 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
       c.fail(n, "conditions", "must include algorithm: it fixes n_a for the other conditions");
     }
   }
-  if (root["tasks"]) def.tasks = parseTasks(c, root["tasks"]);
-  if (root["method"]) {
-    if (!root["method"].IsMap()) c.fail(root["method"], "method", "expected a mapping");
-    def.method = yamlToJson(c, root["method"], "method");
-  }
-  // Validated here, for every backend and for 'study new', not only when a sim run uses them.
-  try {
-    methodParamsFromJson(def.method);
-  } catch (const Error& e) {
-    c.fail(root["method"] ? root["method"] : root, "method", e.what());
-  }
-  if (root["analysis"]) parseAnalysis(c, root["analysis"], def);
+}
 
+// objects: each parsed, names and abbreviations unique. Returns the names.
+std::set<std::string> parseObjects(const Checker& c, const YAML::Node& root,
+                                   StudyDefinition& def) {
   const YAML::Node& objects = root["objects"];
   if (!objects || !objects.IsSequence() || objects.size() == 0) {
     c.fail(objects ? objects : root, "objects", "expected a non-empty list of objects");
@@ -626,6 +626,12 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
     def.objects.push_back(std::move(o));
   }
 
+  return names;
+}
+
+// participants: each parsed, ids unique, an object_order a permutation of the objects.
+void parseParticipants(const Checker& c, const YAML::Node& root,
+                       const std::set<std::string>& names, StudyDefinition& def) {
   const YAML::Node& participants = root["participants"];
   if (!participants || !participants.IsSequence() || participants.size() == 0) {
     c.fail(participants ? participants : root, "participants",
@@ -657,6 +663,46 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
     }
     def.participants.push_back(std::move(p));
   }
+}
+
+}  // namespace
+
+StudyDefinition parseStudyDefinition(const std::string& text, const std::string& path) {
+  const Checker c(path);
+  checkUtf8(text, path);
+  const YAML::Node root = loadYaml(text, path);
+  if (!root.IsMap()) c.fail(root, "(top level)", "a study file is a YAML mapping");
+  std::size_t visited = 0;
+  checkTree(c, root, "", 0, visited, expandedNodeLimit(text));
+  c.onlyKeys(root, "",
+             {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera",
+              "hand", "trials_per_object", "pose_randomization", "counterbalance", "conditions",
+              "objects", "participants", "method", "operation",
+              "tasks", "analysis"});
+  StudyDefinition def;
+  def.source_path = fs::absolute(path).lexically_normal().string();
+  def.source_text = text;
+  parseHeader(c, root, def);
+  if (root["operation"]) def.operation = parseOperation(c, root["operation"]);
+  parseDevices(c, root, def);
+  if (root["hand"]) def.hand_geometry = c.existingFile(root["hand"], "hand", "hand geometry file");
+  parseTrialSettings(c, root, def);
+  parseConditions(c, root, path, def);
+  if (root["tasks"]) def.tasks = parseTasks(c, root["tasks"]);
+  if (root["method"]) {
+    if (!root["method"].IsMap()) c.fail(root["method"], "method", "expected a mapping");
+    def.method = yamlToJson(c, root["method"], "method");
+  }
+  // Validated here, for every backend and for 'study new', not only when a sim run uses them.
+  try {
+    methodParamsFromJson(def.method);
+  } catch (const Error& e) {
+    c.fail(root["method"] ? root["method"] : root, "method", e.what());
+  }
+  if (root["analysis"]) parseAnalysis(c, root["analysis"], def);
+
+  const std::set<std::string> names = parseObjects(c, root, def);
+  parseParticipants(c, root, names, def);
   return def;
 }
 
@@ -668,71 +714,6 @@ StudyDefinition loadStudyDefinition(const std::string& path) {
                 "resources/studies/sample_study.yaml)");
   }
   return parseStudyDefinition(detail::readFile(path), path);
-}
-
-std::vector<int> balancedLatinSquareRow(int n, int row) {
-  PALPATE_CHECK(n > 0 && row >= 0, "balancedLatinSquareRow(" << n << ", " << row << ")");
-  std::vector<int> base(n);
-  // 0, 1, n-1, 2, n-2, ...: consecutive differences take every value mod n once (Williams).
-  int lo = 1, hi = n - 1;
-  base[0] = 0;
-  for (int i = 1; i < n; ++i) base[i] = (i % 2 == 1) ? lo++ : hi--;
-  const int period = (n % 2 == 0) ? n : 2 * n;
-  const int r = row % period;
-  std::vector<int> out(n);
-  for (int i = 0; i < n; ++i) out[i] = (base[i] + r) % n;
-  if (n % 2 == 1 && r >= n) {
-    for (int i = 0; i < n; ++i) out[i] = (base[i] + (r - n)) % n;
-    std::reverse(out.begin(), out.end());
-  }
-  return out;
-}
-
-std::vector<int> objectOrder(const StudyDefinition& def, int participant_index) {
-  const int n = static_cast<int>(def.objects.size());
-  const ParticipantSpec& p = def.participants.at(participant_index);
-  if (!p.object_order.empty()) {
-    std::vector<int> out;
-    for (const auto& name : p.object_order) {
-      for (int i = 0; i < n; ++i) {
-        if (def.objects[i].name == name) out.push_back(i);
-      }
-    }
-    return out;
-  }
-  if (def.counterbalance == Counterbalance::kNone) {
-    std::vector<int> out(n);
-    for (int i = 0; i < n; ++i) out[i] = i;
-    return out;
-  }
-  return balancedLatinSquareRow(n, participant_index);
-}
-
-std::uint64_t deriveSeed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
-  auto mix = [](std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  std::uint64_t h = mix(seed);
-  for (std::uint64_t p : parts) h = mix(h ^ mix(p + 0x632be59bd9b4e019ULL));
-  return h;
-}
-
-Pose objectPose(const StudyDefinition& def, int object_index, int trial_index) {
-  std::mt19937_64 rng(deriveSeed(def.seed, {1, static_cast<std::uint64_t>(object_index),
-                                            static_cast<std::uint64_t>(trial_index)}));
-  // Uniform in [-1, 1) from the raw 64-bit output, so the pose is the same on every standard
-  // library (std::uniform_real_distribution is implementation-defined).
-  auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-52 - 1.0; };
-  const double dx = unit() * def.pose.x_range_m;
-  const double dy = unit() * def.pose.y_range_m;
-  const double yaw = unit() * def.pose.yaw_range_deg * M_PI / 180.0;
-  Pose pose = Pose::Identity();
-  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  pose.translation() = def.pose.table_centre_m + Eigen::Vector3d(dx, dy, 0.0);
-  return pose;
 }
 
 std::string operationSettingProblem(const std::string& key, double value) {
