@@ -20,7 +20,10 @@ option(PALPATE_BUILD_FUZZ "Build only the libFuzzer targets in tests/fuzz (clang
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # The sloppiness ccache needs to cache files compiled with a precompiled header (ccache(1),
+  # "Precompiled headers"; cmake/PalpateHelpers.cmake, palpate_precompile).
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+                                  CCACHE_SLOPPINESS=pch_defines,time_macros ${CCACHE_PROGRAM})
   set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 

@@ -33,3 +33,12 @@ set(CMAKE_LINK_LIBRARY_USING_palpate_no_as_needed_SUPPORTED TRUE)
 function(palpate_link_pcl_compute target)
   target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:palpate_no_as_needed,palpate_pcl_compute>")
 endfunction()
+
+# Precompiled headers (BENCHMARKS.md, "Build time"): PCL's point types alone are about a sixth of
+# a test file's compile time, and nearly every file of core, hardware, study and the tests
+# includes them through palpate/core/types.h. Each target parses the headers it is given once.
+# The fuzz build (clang, its own targets) uses none.
+set(PALPATE_PCH_HEADERS <pcl/point_types.h> <pcl/point_cloud.h> <Eigen/Geometry>)
+function(palpate_precompile target)
+  target_precompile_headers(${target} PRIVATE ${PALPATE_PCH_HEADERS} ${ARGN})
+endfunction()

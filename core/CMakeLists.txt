@@ -12,3 +12,10 @@ target_link_libraries(palpate_core PRIVATE ${PALPATE_QHULL_LIBRARY})
 target_compile_definitions(palpate_core PRIVATE PALPATE_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(palpate_core PRIVATE ${CMAKE_DL_LIBS})
 add_subdirectory(pcl_compute)
+palpate_precompile(palpate_core <nlohmann/json.hpp>)
+# The files that instantiate PCL's templates themselves define PCL_NO_PRECOMPILE before PCL's
+# headers, which the precompiled header would have included without it.
+set_source_files_properties(
+  src/scene.cpp src/convexity_segmentation.cpp src/grasp_candidates.cpp src/normals.cpp
+  src/selection.cpp src/supervoxels.cpp src/scene_filters.cpp
+  PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -9,5 +9,6 @@ target_link_libraries(palpate_hardware
           Threads::Threads
           OpenMP::OpenMP_CXX)
 target_include_directories(palpate_hardware SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+palpate_precompile(palpate_hardware)
 
 add_subdirectory(sim)

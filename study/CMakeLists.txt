@@ -31,6 +31,7 @@ target_include_directories(palpate_study PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen
 target_link_libraries(palpate_study
   PUBLIC palpate::core palpate::hardware nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp SQLiteCpp SQLite::SQLite3 Threads::Threads)
+palpate_precompile(palpate_study <nlohmann/json.hpp>)
 
 add_subdirectory(sim)
 add_subdirectory(external)

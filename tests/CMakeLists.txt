@@ -30,6 +30,7 @@ function(palpate_add_test_suite lib)
     PALPATE_BINARY="$<TARGET_FILE:palpate>")
   palpate_target_defaults(${_target})
   palpate_link_pcl_compute(${_target})
+  palpate_precompile(${_target} <gtest/gtest.h>)
   add_dependencies(${_target} palpate)  # CLI tests run the executable
   gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${lib})
   if(A_SLOW)

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <mutex>
+#include <new>
 #include <string>
 
 #include "palpate/core/error.h"
@@ -33,7 +34,16 @@ const PclCompute* loadModule() {
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* why = dlerror();  // names the path
-      tried += "\n  " + (why ? std::string(why) : path.string() + ": not loadable");
+      const std::string text = why ? why : path.string() + ": not loadable";
+      // The module is there but its segments do not fit (ulimit -v): the out-of-memory message
+      // (command_line.cpp), not "reinstall".
+      // glibc says "cannot allocate memory" or "failed to map segment" (of the module or of a
+      // library it needs) when the address space is exhausted.
+      if (text.find("Cannot allocate memory") != std::string::npos ||
+          text.find("failed to map segment") != std::string::npos) {
+        throw std::bad_alloc();
+      }
+      tried += "\n  " + text;
       continue;
     }
     using Entry = const PclCompute* (*)();

@@ -19,8 +19,8 @@ namespace palpate::detail {
 
 // PCL's supervoxels (VCCS) of a cloud and LCCP's segments of them, as plain data.
 struct ConvexPatchParams {
-  float voxel = 0.0075f;   // voxel size (m)
-  float seed = 0.03f;      // seed spacing (m)
+  float voxel = 0.0075f;  // voxel size (m)
+  float seed = 0.03f;     // seed spacing (m)
   float colour_importance = 0.0f;
   float spatial_importance = 1.0f;
   float normal_importance = 4.0f;

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
 #include <png.h>
+#include <opencv2/imgproc.hpp>
 
 #include "palpate/core/error.h"
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "palpate/core/camera_file.h"
-#include "palpate/core/file_formats.h"
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 #include "palpate/core/scene.h"
 
 namespace palpate::study {

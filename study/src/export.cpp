@@ -15,13 +15,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "number_text.h"
 #include "palpate/core/error.h"
 #include "palpate/core/file_formats.h"
 #include "palpate/core/safe_files.h"
 #include "palpate/core/version.h"
 #include "palpate/study/annotation_task.h"
 #include "palpate/study/subject_record.h"
-#include "number_text.h"
 #include "store_internal.h"
 
 namespace palpate::study {
@@ -178,10 +178,26 @@ struct TrialTables {
                {"participant", "subject_kind", "pilot", "object", "abbreviation", "trial",
                 "sequence", "status", "step", "skip_reason", "n_a", "capture_attempt", "seed",
                 "cloud_file", "cloud_checksum_fnv1a64", "cloud_points", "protocol_deviation"}),
-        grasps(path("grasps.csv"),
-               {"participant", "object", "trial", "set", "rank", "grasp_id", "x_m", "y_m", "z_m",
-                "qw", "qx", "qy", "qz", "width_m", "score", "antipodal", "approach_angle_rad",
-                "config_distance_rad", "reachable", "pad_coverage"}),
+        grasps(path("grasps.csv"), {"participant",
+                                    "object",
+                                    "trial",
+                                    "set",
+                                    "rank",
+                                    "grasp_id",
+                                    "x_m",
+                                    "y_m",
+                                    "z_m",
+                                    "qw",
+                                    "qx",
+                                    "qy",
+                                    "qz",
+                                    "width_m",
+                                    "score",
+                                    "antipodal",
+                                    "approach_angle_rad",
+                                    "config_distance_rad",
+                                    "reachable",
+                                    "pad_coverage"}),
         probes(path("probes.csv"),
                {"participant", "object", "trial", "grasp_id", "sets", "ok", "fault", "fault_step",
                 "width_m", "pad0_peak_kpa", "pad0_mean_kpa", "pad0_contacts", "pad1_peak_kpa",
@@ -228,14 +244,28 @@ nlohmann::json trialRecord(const SessionStore& store, const TrialRow& t, const s
   return tj;
 }
 
-void graspRow(const TrialKey& k, const std::string& set, int rank, const Grasp& g,
-              CsvWriter& gw) {
+void graspRow(const TrialKey& k, const std::string& set, int rank, const Grasp& g, CsvWriter& gw) {
   const Eigen::Vector3d p = g.position();
   const Eigen::Quaterniond q = g.quaternion();
-  gw.row({csvField(k.participant), csvField(k.object), k.trial, set, std::to_string(rank),
-          std::to_string(g.id), num(p.x()), num(p.y()), num(p.z()), num(q.w()), num(q.x()),
-          num(q.y()), num(q.z()), num(g.width), num(g.scores.score), num(g.scores.antipodal),
-          num(g.scores.approach_angle), num(g.scores.config_distance), g.reachable ? "1" : "0",
+  gw.row({csvField(k.participant),
+          csvField(k.object),
+          k.trial,
+          set,
+          std::to_string(rank),
+          std::to_string(g.id),
+          num(p.x()),
+          num(p.y()),
+          num(p.z()),
+          num(q.w()),
+          num(q.x()),
+          num(q.y()),
+          num(q.z()),
+          num(g.width),
+          num(g.scores.score),
+          num(g.scores.antipodal),
+          num(g.scores.approach_angle),
+          num(g.scores.config_distance),
+          g.reachable ? "1" : "0",
           num(g.scores.pad_coverage)});
 }
 
@@ -271,9 +301,15 @@ std::map<int, std::vector<std::string>> exportPoolAndSets(const SessionStore& st
 // One probe's row of probes.csv, its taxels' rows and its entry of study.json.
 nlohmann::json probeRecord(const ProbeResult& pr, const std::string& sets, const TrialKey& k,
                            TrialTables& tables) {
-  std::vector<std::string> f{csvField(k.participant), csvField(k.object), k.trial,
-                             std::to_string(pr.grasp_id), sets, pr.ok ? "1" : "0",
-                             csvField(pr.fault), csvField(pr.fault_step), num(pr.width_m)};
+  std::vector<std::string> f{csvField(k.participant),
+                             csvField(k.object),
+                             k.trial,
+                             std::to_string(pr.grasp_id),
+                             sets,
+                             pr.ok ? "1" : "0",
+                             csvField(pr.fault),
+                             csvField(pr.fault_step),
+                             num(pr.width_m)};
   nlohmann::json pj = {{"grasp_id", pr.grasp_id},
                        {"ok", pr.ok},
                        {"fault", pr.fault},
@@ -372,25 +408,27 @@ nlohmann::json tableJson(const SessionStore& store, const std::string& sql) {
 }
 
 nlohmann::json metricsJson(const std::vector<MetricRecord>& metrics) {
-  auto opt = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto opt = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : metrics) {
-    out.push_back({{"participant", r.participant},
-                   {"subject_kind", r.subject_kind},
-                   {"object", r.object},
-                   {"trial", r.trial},
-                   {"condition", r.condition},
-                   {"grasp_id", r.grasp_id},
-                   {"human_grasp_id", r.human_grasp_id},
-                   {"position_error_m", opt(r.position_error_m)},
-                   {"orientation_error_phi", opt(r.orientation_error_phi)},
-                   {"orientation_error_geodesic_rad", opt(r.orientation_error_geodesic_rad)},
-                   {"orientation_error_jaw_symmetric_rad",
-                    opt(r.orientation_error_jaw_symmetric_rad)},
-                   {"cosine_similarity", opt(r.cosine_similarity)},
-                   {"entropy_bits", opt(r.entropy_bits)},
-                   {"human_entropy_bits", opt(r.human_entropy_bits)},
-                   {"missing_reason", r.missing_reason}});
+    out.push_back(
+        {{"participant", r.participant},
+         {"subject_kind", r.subject_kind},
+         {"object", r.object},
+         {"trial", r.trial},
+         {"condition", r.condition},
+         {"grasp_id", r.grasp_id},
+         {"human_grasp_id", r.human_grasp_id},
+         {"position_error_m", opt(r.position_error_m)},
+         {"orientation_error_phi", opt(r.orientation_error_phi)},
+         {"orientation_error_geodesic_rad", opt(r.orientation_error_geodesic_rad)},
+         {"orientation_error_jaw_symmetric_rad", opt(r.orientation_error_jaw_symmetric_rad)},
+         {"cosine_similarity", opt(r.cosine_similarity)},
+         {"entropy_bits", opt(r.entropy_bits)},
+         {"human_entropy_bits", opt(r.human_entropy_bits)},
+         {"missing_reason", r.missing_reason}});
   }
   return out;
 }
@@ -435,10 +473,12 @@ ExportSummary exportStudy(const SessionStore& store, const std::string& out_dir)
       {"schema_version", store.schemaVersion()},
       {"study", tableJson(store, "SELECT * FROM studies")},
       {"sessions", tableJson(store, "SELECT * FROM sessions ORDER BY id")},
-      {"objects", tableJson(store, "SELECT position, name, abbreviation, mesh, capture FROM "
-                                   "objects ORDER BY position")},
-      {"participants", tableJson(store, "SELECT position, code, kind, script, pilot, "
-                                        "object_order_json FROM participants ORDER BY position")},
+      {"objects", tableJson(store,
+                            "SELECT position, name, abbreviation, mesh, capture FROM "
+                            "objects ORDER BY position")},
+      {"participants", tableJson(store,
+                                 "SELECT position, code, kind, script, pilot, "
+                                 "object_order_json FROM participants ORDER BY position")},
       {"trials", trials_json},
       {"metrics", metricsJson(metrics)}};
   writeText(path("study.json"), study.dump(1) + "\n");

@@ -541,10 +541,10 @@ void parseDevices(const Checker& c, const YAML::Node& root, StudyDefinition& def
         msg = msg.substr(end + 3);
       }
       const auto dot = field.find('.');
-      const YAML::Node key = dot == std::string::npos
-                                 ? root["camera"]
-                                 : root["camera"][field.substr(dot + 1, field.find('.', dot + 1) -
-                                                                            dot - 1)];
+      const YAML::Node key =
+          dot == std::string::npos
+              ? root["camera"]
+              : root["camera"][field.substr(dot + 1, field.find('.', dot + 1) - dot - 1)];
       c.fail(key.IsDefined() ? key : root["camera"], field, msg);
     }
   }
@@ -606,8 +606,7 @@ void parseConditions(const Checker& c, const YAML::Node& root, const std::string
 }
 
 // objects: each parsed, names and abbreviations unique. Returns the names.
-std::set<std::string> parseObjects(const Checker& c, const YAML::Node& root,
-                                   StudyDefinition& def) {
+std::set<std::string> parseObjects(const Checker& c, const YAML::Node& root, StudyDefinition& def) {
   const YAML::Node& objects = root["objects"];
   if (!objects || !objects.IsSequence() || objects.size() == 0) {
     c.fail(objects ? objects : root, "objects", "expected a non-empty list of objects");
@@ -630,8 +629,8 @@ std::set<std::string> parseObjects(const Checker& c, const YAML::Node& root,
 }
 
 // participants: each parsed, ids unique, an object_order a permutation of the objects.
-void parseParticipants(const Checker& c, const YAML::Node& root,
-                       const std::set<std::string>& names, StudyDefinition& def) {
+void parseParticipants(const Checker& c, const YAML::Node& root, const std::set<std::string>& names,
+                       StudyDefinition& def) {
   const YAML::Node& participants = root["participants"];
   if (!participants || !participants.IsSequence() || participants.size() == 0) {
     c.fail(participants ? participants : root, "participants",
@@ -677,8 +676,7 @@ StudyDefinition parseStudyDefinition(const std::string& text, const std::string&
   c.onlyKeys(root, "",
              {"palpate_study", "title", "seed", "pilot", "backend", "backend_params", "camera",
               "hand", "trials_per_object", "pose_randomization", "counterbalance", "conditions",
-              "objects", "participants", "method", "operation",
-              "tasks", "analysis"});
+              "objects", "participants", "method", "operation", "tasks", "analysis"});
   StudyDefinition def;
   def.source_path = fs::absolute(path).lexically_normal().string();
   def.source_text = text;

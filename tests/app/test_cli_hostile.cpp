@@ -4,6 +4,7 @@
 // disk is a file-size limit here (`ulimit -f`, with SIGXFSZ ignored): every write past it fails
 // with EFBIG, as one on a full disk fails with ENOSPC.
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -106,6 +107,29 @@ TEST_F(CliHostile, AnUnknownSegmentationModeNamesTheModes) {
   EXPECT_THAT(r.output, Not(HasSubstr("FAILED")));
   const auto upper = runCli("segment " + scene() + " --segmentation EUCLIDEAN --out " + path("e"));
   EXPECT_EQ(upper.code, 0) << upper.output;
+}
+
+// U8: batch said "no tactile poses; compute the saliency map ... first" though it had computed the
+// map. A rod 2 mm thick: a pool of grasps across it, but every supervoxel's points lie so nearly on
+// a line that none gives a surface normal, so the map has no tactile pose.
+TEST_F(CliHostile, BatchSaysTheMapItComputedGaveNoTactilePose) {
+  fs::create_directories(dir_ / "in");
+  {
+    std::ofstream f(dir_ / "in" / "rod.pcd");
+    const int n = 2000;
+    f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << n
+      << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA ascii\n";
+    for (int i = 0; i < n; ++i) {
+      f << i * 0.0001 << " " << 0.001 * std::cos(i * 0.7) << " " << 0.02 + 0.001 * std::sin(i * 0.7)
+        << "\n";
+    }
+  }
+  const auto r = runCli("batch " + path("in") + " --out " + path("out"));
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("FAILED at selection: the saliency map of this cloud (2000 "
+                                  "points) gives no tactile pose"));
+  EXPECT_THAT(r.output, HasSubstr("'palpate saliency' shows the map"));
+  EXPECT_THAT(r.output, Not(HasSubstr("first")));
 }
 
 }  // namespace

@@ -50,20 +50,21 @@ class CliRobustness : public ::testing::Test {
 };
 
 TEST_F(CliRobustness, OutOfMemoryIsAClearErrorNotStdBadAlloc) {
-  // A process limited in address space runs out of memory while it plans a pool on krylon: the user
-  // reads what to do (exit 2), never "std::bad_alloc" (exit 3) or an abort. How much address space
-  // the binary needs just to load depends on the build (GUI, GStreamer), and below that the
-  // loader or a library's static initializer fails before main, where nothing can be caught. So
-  // the limit is stepped up from where `palpate --version` first starts until the job fits; every
-  // limit in between must give the clear message.
+  // A process limited in address space runs out of memory while it segments a scene (307,200
+  // points; the PCL module is loaded on the way, docs/architecture.md "The two executables"): the
+  // user reads what to do (exit 2), never "std::bad_alloc" (exit 3), an abort, or "reinstall"
+  // because the module's segments did not fit. How much address space the binary needs just to
+  // load depends on the build, and below that the loader fails before main, where nothing can be
+  // caught. So the limit is stepped up from where `palpate --version` first starts until the job
+  // fits; every limit in between must give the clear message.
   int out_of_memory = 0;
   bool fitted = false;
-  for (int mb = 300; mb <= 1200 && !fitted; mb += 10) {
+  const std::string scene =
+      std::string(PALPATE_SAMPLES) + "/scenes/pcl/table_scene_mug_stereo_textured.pcd";
+  for (int mb = 60; mb <= 1200 && !fitted; mb += 8) {
     const std::string limit = "ulimit -v " + std::to_string(mb * 1000) + "; ";
     if (runCli("--version", limit).code != 0) continue;  // does not load at this limit
-    const auto r = runCli("grasps " + std::string(PALPATE_TEST_DATA) +
-                              "/krylon.pcd --on-table --samples 1000000 --out " + path("oom"),
-                          limit);
+    const auto r = runCli("segment " + scene + " --out " + path("oom"), limit);
     if (r.code == 0) {
       fitted = true;
       break;
@@ -80,9 +81,11 @@ TEST_F(CliRobustness, OutOfMemoryIsAClearErrorNotStdBadAlloc) {
     EXPECT_THAT(r.output, HasSubstr("out of memory")) << mb << " MB";
     EXPECT_THAT(r.output, HasSubstr("downsample or crop")) << mb << " MB";
     EXPECT_THAT(r.output, Not(HasSubstr("bad_alloc"))) << mb << " MB";
+    EXPECT_THAT(r.output, Not(HasSubstr("reinstall"))) << mb << " MB";
   }
   EXPECT_TRUE(fitted) << "the job did not fit in 1.2 GB of address space";
-  EXPECT_GE(out_of_memory, 1) << "no limit between loading and fitting: the test tested nothing";
+  EXPECT_GE(out_of_memory, 3) << "fewer than 3 limits between loading and fitting: the test "
+                                 "tested little";
 }
 
 TEST_F(CliRobustness, AProbeLongerThanItsRecordTimeoutIsRefusedNotACrash) {

@@ -78,6 +78,22 @@ TEST(Install, TheInstalledToolFindsItsResourcesAndRunsTheSampleStudy) {
   EXPECT_NE(study.output.find("0 remaining"), std::string::npos) << study.output;
   EXPECT_TRUE(fs::exists(work / "store" / "study.sqlite"));
 
+  // The PCL module in <libdir>/palpate, where the installed tool loads it from to segment a scene
+  // (docs/architecture.md "The two executables").
+  bool module_installed = false;
+  for (const auto& e : fs::recursive_directory_iterator(prefix)) {
+    if (e.path().filename() == "libpalpate_pcl_compute.so") {
+      module_installed = e.path().parent_path().filename() == "palpate";
+    }
+  }
+  EXPECT_TRUE(module_installed);
+  const Shell segment =
+      shell(run + " segment " +
+            quote(share / "samples" / "scenes" / "pcl" / "table_scene_mug_stereo_textured.pcd") +
+            " --out " + quote(work / "segmented"));
+  EXPECT_EQ(segment.code, 0) << segment.output;
+  EXPECT_NE(segment.output.find("1 object(s) on the table"), std::string::npos) << segment.output;
+
   // The build tree's tool falls back to the source tree.
   const Shell built = shell("cd " + quote(work) + " && env -u PALPATE_RESOURCES " +
                             std::string(PALPATE_BINARY) + " paths");

@@ -47,8 +47,8 @@ TEST(TwoExecutables, TheHeadlessPartLoadsNoQtAndNoVtkRendering) {
   }
   // Nor PCL's segmentation and features libraries (the PCL module loads them when a command needs
   // supervoxels, LCCP or VFH) or OpenCV's image codecs (GDAL and a hundred more).
-  for (const char* heavy : {"libpcl_segmentation", "libpcl_features", "libopencv_imgcodecs",
-                            "libgdal"}) {
+  for (const char* heavy :
+       {"libpcl_segmentation", "libpcl_features", "libopencv_imgcodecs", "libgdal"}) {
     EXPECT_EQ(libs.find(heavy), std::string::npos) << heavy << " in:\n" << libs;
   }
   // What remains of VTK (and OpenCV's GLX) comes with libpcl_io and libopencv_core themselves
