@@ -27,7 +27,7 @@ struct RenderCliOptions {
   std::string poses;
   std::string selection;
   std::string subject_ids;
-  std::string view = "isometric";
+  std::string view;  // empty: isometric, or capture with --subject-view
   std::string units = "m";
   int width = 1024;
   int height = 768;
@@ -41,12 +41,13 @@ struct RenderCliOptions {
 
 widgets::StandardView viewFromString(const std::string& text) {
   using widgets::StandardView;
-  for (StandardView v :
-       {StandardView::kFront, StandardView::kBack, StandardView::kLeft, StandardView::kRight,
-        StandardView::kTop, StandardView::kBottom, StandardView::kIsometric}) {
+  for (StandardView v : {StandardView::kFront, StandardView::kBack, StandardView::kLeft,
+                         StandardView::kRight, StandardView::kTop, StandardView::kBottom,
+                         StandardView::kIsometric, StandardView::kCapture}) {
     if (text == widgets::toString(v)) return v;
   }
-  throw Error("--view '" + text + "': use front, back, left, right, top, bottom or isometric");
+  throw Error("--view '" + text +
+              "': use front, back, left, right, top, bottom, isometric or capture");
 }
 
 void runRender(const RenderCliOptions& o) {
@@ -62,7 +63,8 @@ void runRender(const RenderCliOptions& o) {
   options.height = o.height;
   options.point_size = o.point_size;
   options.color_bar = !o.no_color_bar;
-  options.view = viewFromString(o.view);
+  options.view =
+      viewFromString(o.view.empty() ? (o.subject_view ? "capture" : "isometric") : o.view);
   options.pool_opacity = o.pool_opacity;
   options.depth_shading = !o.no_depth_shading;
   if (o.subject_view) {
@@ -165,7 +167,9 @@ const RegisterCommand kRegister("render", [](CLI::App& parent) {
   cmd->add_option("--selection", o->selection,
                   "selection.json: draw the algorithm's picks in blue (Fig. 6)");
   cmd->add_option("--subject", o->subject_ids, "Subject's picks as ids 3,7,12 (green)");
-  cmd->add_option("--view", o->view, "front|back|left|right|top|bottom|isometric");
+  cmd->add_option("--view", o->view,
+                  "front|back|left|right|top|bottom|isometric|capture (default: isometric; with "
+                  "--subject-view capture, as the live view)");
   cmd->add_option("--width", o->width, "Image width (px)");
   cmd->add_option("--height", o->height, "Image height (px)");
   cmd->add_option("--point-size", o->point_size,

@@ -125,6 +125,68 @@ TEST(ViewSurface, NoSkinAcrossADepthJump) {
   EXPECT_THROW(s.view->setCloud(flat, {}, cells), Error);
 }
 
+// Missing samples: `holes` (row, col) set to NaN.
+CloudPtr withHoles(CloudPtr cloud, const std::vector<std::pair<int, int>>& holes) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& [r, c] : holes) {
+    PointT& p = cloud->at(static_cast<std::size_t>(r) * cloud->width + c);
+    p.x = p.y = p.z = nan;
+  }
+  cloud->is_dense = false;
+  return cloud;
+}
+
+TEST(ViewSurface, SmallHolesAreFilledForDisplayButNotAcrossADepthJump) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // Two missing samples side by side in a smooth surface: both filled, every triangle drawn.
+  s.view->setCloud(withHoles(organizedBump(40, 40), {{10, 19}, {10, 20}}));
+  EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 2u);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 39);
+  // The same two at a 5 cm step (columns >= 20 lifted): only the vertical pair agrees for
+  // either, so neither is filled; the four blocks beside them lose one triangle each.
+  s.view->setCloud(withHoles(organizedBump(40, 40, 20, 0.05), {{10, 19}, {10, 20}}));
+  EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 0u);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 38 - 4);
+  // A 7 x 7 hole is wider than the filling reaches (3 samples each way): its middle stays open.
+  std::vector<std::pair<int, int>> big;
+  for (int r = 15; r < 22; ++r) {
+    for (int c = 15; c < 22; ++c) big.emplace_back(r, c);
+  }
+  s.view->setCloud(withHoles(organizedBump(40, 40), big));
+  EXPECT_LT(s.view->scene()->surfaceFilledCells(), big.size());
+  EXPECT_LT(s.view->scene()->surfaceTriangles(), 2u * 39 * 39);
+  // The data are not changed: the view's cloud keeps its NaN samples.
+  EXPECT_FALSE(std::isfinite((*s.view->cloud())[15 * 40 + 18].x));
+}
+
+TEST(ViewSurface, AGridSurfaceIsFirstSeenFromItsCaptureSideAndCentred) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // Organized as an image (row down = +y, column right = +x) of a camera at -z looking at +z.
+  s.view->setCloud(organizedBump(40, 40));
+  const CameraPose p = s.view->cameraPose();
+  EXPECT_NEAR((p.position - p.focal_point).normalized().z(), -1.0, 1e-6);
+  // A quarter of a sphere shell (z > 0.05, y < 0), as splats seen isometrically: its box's
+  // centre is not the middle of what is seen; the framing centres the projected extent.
+  auto quarter = std::make_shared<Cloud>();
+  for (const PointT& q : *sphereCloud(4000)) {
+    if (q.z > 0.05f && q.y < 0.0f) quarter->push_back(q);
+  }
+  s.view->setCloud(quarter);
+  const QWidget* w = s.view->renderWidget();
+  const ViewProjection view = s.view->projection();
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (const PointT& q : *quarter) {
+    Eigen::Vector2d px;
+    double depth = 0;
+    ASSERT_TRUE(view.project(q.getVector3fMap().cast<double>(), px, depth));
+    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], px[k]), hi[k] = std::max(hi[k], px[k]);
+  }
+  EXPECT_NEAR(0.5 * (lo[0] + hi[0]), 0.5 * w->width(), 0.02 * w->width());
+  EXPECT_NEAR(0.5 * (lo[1] + hi[1]), 0.5 * w->height(), 0.02 * w->height());
+}
+
 TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
   PALPATE_REQUIRE_DISPLAY();
   Shown s;

@@ -323,6 +323,9 @@ bool CloudScene::drawnAsGridSurface() const {
 std::size_t CloudScene::surfaceTriangles() const {
   return impl_->surface.poly ? impl_->surface.triangles : 0;
 }
+std::size_t CloudScene::surfaceFilledCells() const {
+  return impl_->surface.poly ? impl_->surface.filled_cells : 0;
+}
 bool CloudScene::drawnAsSplats() const { return impl_->surface.poly && !impl_->surface.from_grid; }
 
 void CloudScene::setColorLayer(ColorLayer layer) {

@@ -64,7 +64,7 @@ void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector
   const Eigen::Vector3d back = back_in.normalized();
   const Eigen::Vector3d up = (up_in - up_in.dot(back) * back).normalized();
   const Eigen::Vector3d right = up.cross(back);
-  const Eigen::Vector3d focal = centre;
+  Eigen::Vector3d focal = centre;
   if (samples->empty()) {
     const Eigen::Vector3d pos = focal + back;
     cam->SetFocalPoint(focal.data());
@@ -75,14 +75,38 @@ void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector
   }
   const double ty = std::tan(0.5 * cam->GetViewAngle() * M_PI / 180.0) * kFrameFill;
   const double tx = ty * aspect();
-  double need = 0.0, zmax = -std::numeric_limits<double>::infinity();
-  for (const PointT& p : *samples) {
-    const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - focal;
-    const double x = q.dot(right), y = q.dot(up), z = q.dot(back);
-    need = std::max({need, z + std::abs(x) / tx, z + std::abs(y) / ty});
-    zmax = std::max(zmax, z);
-  }
-  const double distance = std::max(need, zmax + 1e-3);
+  // For a focal point: the smallest distance that holds every sample in the view, and, seen
+  // from `from` (0: not yet known), the middle of the samples' projected extent (tangents).
+  struct Fit {
+    double distance = 0.0;
+    Eigen::Vector2d mid = Eigen::Vector2d::Zero();
+  };
+  auto fit = [&](const Eigen::Vector3d& f, double from) {
+    Fit out;
+    double zmax = -std::numeric_limits<double>::infinity();
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (const PointT& p : *samples) {
+      const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - f;
+      const double x = q.dot(right), y = q.dot(up), z = q.dot(back);
+      out.distance = std::max({out.distance, z + std::abs(x) / tx, z + std::abs(y) / ty});
+      zmax = std::max(zmax, z);
+      if (from > z) {
+        const Eigen::Vector2d t(x / (from - z), y / (from - z));
+        lo = lo.cwiseMin(t);
+        hi = hi.cwiseMax(t);
+      }
+    }
+    out.distance = std::max(out.distance, zmax + 1e-3);
+    if (hi.x() >= lo.x()) out.mid = 0.5 * (lo + hi);
+    return out;
+  };
+  // The focal point moves across the view (at the box centre's depth) to the middle of the
+  // object's projected extent: a capture seen from one side sits in the view's centre rather
+  // than off towards the half of its box that is empty.
+  const Fit first = fit(focal, fit(focal, 0.0).distance);
+  focal += first.distance * (first.mid.x() * right + first.mid.y() * up);
+  const double distance = fit(focal, 0.0).distance;
   const Eigen::Vector3d pos = focal + distance * back;
   cam->SetFocalPoint(focal.data());
   cam->SetPosition(pos.data());
@@ -137,6 +161,13 @@ void CloudScene::setStandardView(StandardView view) {
       break;
     case StandardView::kIsometric:
       dir = Eigen::Vector3d(-1, -1, 1).normalized();
+      break;
+    case StandardView::kCapture:
+      dir = Eigen::Vector3d(-1, -1, 1).normalized();
+      if (d.surface.poly && d.surface.from_grid && d.surface.facing.norm() > 0.0) {
+        dir = d.surface.facing;
+        if (std::abs(dir.z()) > 0.95) up = Eigen::Vector3d::UnitY();
+      }
       break;
   }
   d.frame(dir, up);

@@ -111,7 +111,7 @@ void CloudView::setCloud(CloudConstPtr cloud, const PointLayers& layers, const C
   scene_->setCloud(std::move(cloud), layers, grid);
   picker_.setGlyphs(scene_->glyphShapes());  // contacts snapped to the new cloud
   syncStates();
-  scene_->setStandardView(StandardView::kIsometric);
+  scene_->setStandardView(StandardView::kCapture);
   last_camera_ = scene_->cameraPose();
   render();
 }

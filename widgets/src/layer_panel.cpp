@@ -62,9 +62,9 @@ LayerPanel::LayerPanel(CloudView* view, QWidget* parent) : QWidget(parent), view
   connect(reset, &QPushButton::clicked, view_, &CloudView::resetView);
   grid->addWidget(reset, 0, 0);
   int i = 1;
-  for (StandardView v :
-       {StandardView::kFront, StandardView::kBack, StandardView::kLeft, StandardView::kRight,
-        StandardView::kTop, StandardView::kBottom, StandardView::kIsometric}) {
+  for (StandardView v : {StandardView::kFront, StandardView::kBack, StandardView::kLeft,
+                         StandardView::kRight, StandardView::kTop, StandardView::kBottom,
+                         StandardView::kIsometric, StandardView::kCapture}) {
     QString name = toString(v);
     name[0] = name[0].toUpper();
     auto* b = new QPushButton(name, views);

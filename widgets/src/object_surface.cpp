@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkFloatArray.h>
@@ -12,6 +14,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataNormals.h>
+#include <vtkWindowedSincPolyDataFilter.h>
 
 #include "palpate/core/normals.h"
 
@@ -37,18 +40,21 @@ std::vector<Eigen::Vector3f> positionsOf(vtkPolyData* poly) {
 // The triangles of one grid: the dense cell -> point index, each point's local pitch, and the
 // cells' triangles where every edge is short against the pitch.
 struct GridMesher {
-  const std::vector<Eigen::Vector3f>& pos;
+  std::vector<Eigen::Vector3f> pos;  // the samples, then the filled cells (fillHoles)
   const CloudGrid& cells;
   double ratio;
+  std::size_t samples = 0;  // pos[0, samples) are the cloud's
+  std::vector<int> donor;   // per filled cell (pos[samples + k]): the sample it takes values from
   std::int32_t r0 = 0, c0 = 0, rows = 0, cols = 0;
   std::vector<int> at;       // cell -> point, -1 = empty
   std::vector<float> pitch;  // per point: shortest edge to a grid neighbour (m), inf = none
   std::vector<char> used;
   vtkNew<vtkCellArray> polys;
   std::size_t triangles = 0;
+  Eigen::Vector3d facing = Eigen::Vector3d::Zero();  // sum of the triangles' area normals
 
-  GridMesher(const std::vector<Eigen::Vector3f>& p, const CloudGrid& g, double r)
-      : pos(p), cells(g), ratio(r) {}
+  GridMesher(std::vector<Eigen::Vector3f> p, const CloudGrid& g, double r)
+      : pos(std::move(p)), cells(g), ratio(r), samples(pos.size()) {}
 
   bool index() {
     const auto [rmin, rmax] = std::minmax_element(cells.row.begin(), cells.row.end());
@@ -89,6 +95,60 @@ struct GridMesher {
     }
   }
 
+  // The first sample at most `reach` cells from (r, c) along (dr, dc); its step count in `steps`.
+  int firstAlong(std::int32_t r, std::int32_t c, int dr, int dc, int reach, int& steps) const {
+    for (steps = 1; steps <= reach; ++steps) {
+      const int k = get(r + steps * dr, c + steps * dc);
+      if (k >= 0) return k;
+    }
+    return -1;
+  }
+
+  // An empty cell is filled when, along at least two of the grid's four directions, samples
+  // within `reach` cells on both sides of it are close in 3D for their distance on the grid (at
+  // most `agree` times their pitch per cell: one surface, not a depth jump). Its position is the
+  // mean of those pairs' interpolations at the cell, its values those of the nearest of them.
+  void fillHoles(int reach, double agree) {
+    if (reach < 1) return;
+    struct Fill {
+      std::int32_t r, c;
+      Eigen::Vector3f p;
+      int donor;
+    };
+    std::vector<Fill> fills;
+    constexpr int kDirs[4][2] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
+    for (std::int32_t r = 0; r < rows; ++r) {
+      for (std::int32_t c = 0; c < cols; ++c) {
+        if (get(r, c) >= 0) continue;
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        int agreeing = 0, nearest = -1, nearest_steps = reach + 1;
+        for (const auto& d : kDirs) {
+          int sa = 0, sb = 0;
+          const int a = firstAlong(r, c, d[0], d[1], reach, sa);
+          const int b = firstAlong(r, c, -d[0], -d[1], reach, sb);
+          if (a < 0 || b < 0) continue;
+          const Eigen::Vector3f& pa = pos[static_cast<std::size_t>(a)];
+          const Eigen::Vector3f& pb = pos[static_cast<std::size_t>(b)];
+          const double cell = (d[0] != 0 && d[1] != 0) ? std::sqrt(2.0) : 1.0;
+          const double limit =
+              agree * cell * (sa + sb) *
+              std::min(pitch[static_cast<std::size_t>(a)], pitch[static_cast<std::size_t>(b)]);
+          if (!(std::isfinite(limit) && (pa - pb).norm() <= limit)) continue;
+          sum += pb + (pa - pb) * (static_cast<float>(sb) / static_cast<float>(sa + sb));
+          ++agreeing;
+          if (sa < nearest_steps) nearest_steps = sa, nearest = a;
+          if (sb < nearest_steps) nearest_steps = sb, nearest = b;
+        }
+        if (agreeing >= 2) fills.push_back({r, c, sum / static_cast<float>(agreeing), nearest});
+      }
+    }
+    for (const Fill& f : fills) {  // after the search: a filled cell never fills another
+      cell(f.r, f.c) = static_cast<int>(pos.size());
+      pos.push_back(f.p);
+      donor.push_back(f.donor);
+    }
+  }
+
   bool shortEdge(int i, int j) const {
     const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
     const double limit = ratio * std::min(pitch[a], pitch[b]);
@@ -100,6 +160,9 @@ struct GridMesher {
     if (!shortEdge(a, b) || !shortEdge(b, c) || !shortEdge(c, a)) return;
     const vtkIdType ids[3] = {a, b, c};
     polys->InsertNextCell(3, ids);
+    facing += (pos[static_cast<std::size_t>(b)] - pos[static_cast<std::size_t>(a)])
+                  .cross(pos[static_cast<std::size_t>(c)] - pos[static_cast<std::size_t>(a)])
+                  .cast<double>();
     used[static_cast<std::size_t>(a)] = used[static_cast<std::size_t>(b)] =
         used[static_cast<std::size_t>(c)] = 1;
     ++triangles;
@@ -152,28 +215,86 @@ CloudGrid keptCells(const Cloud& cloud, const CloudGrid& grid, const std::vector
   return out;
 }
 
+namespace {
+
+// The values of `from`'s point-data arrays (not its normals) for every output vertex, vertex k
+// taking those of point source[k].
+void copyArrays(vtkPointData* from, const std::vector<vtkIdType>& source, vtkPointData* to) {
+  for (int a = 0; a < from->GetNumberOfArrays(); ++a) {
+    vtkDataArray* in = from->GetArray(a);
+    if (!in || in == from->GetNormals()) continue;
+    vtkSmartPointer<vtkDataArray> out = vtkSmartPointer<vtkDataArray>::Take(in->NewInstance());
+    out->SetName(in->GetName());
+    out->SetNumberOfComponents(in->GetNumberOfComponents());
+    out->SetNumberOfTuples(static_cast<vtkIdType>(source.size()));
+    for (std::size_t k = 0; k < source.size(); ++k) {
+      out->SetTuple(static_cast<vtkIdType>(k), source[k], in);
+    }
+    to->AddArray(out);
+  }
+}
+
+// The mesher's vertices (samples, then filled cells) with the samples' arrays.
+vtkSmartPointer<vtkPolyData> meshPoints(vtkPolyData* points, const GridMesher& m) {
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  pts->SetNumberOfPoints(static_cast<vtkIdType>(m.pos.size()));
+  std::vector<vtkIdType> source(m.pos.size());
+  for (std::size_t k = 0; k < m.pos.size(); ++k) {
+    pts->SetPoint(static_cast<vtkIdType>(k), m.pos[k].x(), m.pos[k].y(), m.pos[k].z());
+    source[k] = static_cast<vtkIdType>(k < m.samples ? k : m.donor[k - m.samples]);
+  }
+  poly->SetPoints(pts);
+  copyArrays(points->GetPointData(), source, poly->GetPointData());
+  return poly;
+}
+
+// Low-pass smoothing of the triangles' vertices (VTK's windowed-sinc filter: it does not shrink
+// the surface), the mesh's border smoothed along itself. Returns the new positions.
+vtkSmartPointer<vtkPoints> smoothedPoints(vtkPolyData* mesh, const SurfaceParams& params) {
+  vtkNew<vtkPolyData> tris;
+  tris->SetPoints(mesh->GetPoints());
+  tris->SetPolys(mesh->GetPolys());
+  vtkNew<vtkWindowedSincPolyDataFilter> smooth;
+  smooth->SetInputData(tris);
+  smooth->SetNumberOfIterations(params.smoothing_iterations);
+  smooth->SetPassBand(params.smoothing_pass_band);
+  smooth->BoundarySmoothingOn();
+  smooth->FeatureEdgeSmoothingOff();
+  smooth->NonManifoldSmoothingOn();
+  smooth->NormalizeCoordinatesOn();
+  smooth->Update();
+  return smooth->GetOutput()->GetPoints();
+}
+
+}  // namespace
+
 BuiltSurface gridSurface(vtkPolyData* points, const CloudGrid& cells, const SurfaceParams& params) {
   BuiltSurface out;
-  const std::vector<Eigen::Vector3f> pos = positionsOf(points);
+  std::vector<Eigen::Vector3f> pos = positionsOf(points);
   if (pos.size() < 3 || cells.size() != pos.size()) return out;
-  GridMesher m(pos, cells, params.max_edge_ratio);
+  GridMesher m(std::move(pos), cells, params.max_edge_ratio);
   if (!m.index()) return out;
   m.measurePitch();
+  m.fillHoles(params.hole_reach, params.hole_agree_ratio);
+  if (!m.donor.empty()) m.measurePitch();
   m.mesh();
   if (m.triangles == 0) return out;
-  // Samples in no triangle are drawn as points (of the automatic size). Not every sample: a
-  // point is lit from its normal's side only, so behind the surface they would mottle it.
+  out.poly = meshPoints(points, m);
+  out.poly->SetPolys(m.polys);
+  if (params.smoothing_iterations > 0) out.poly->SetPoints(smoothedPoints(out.poly, params));
+  // Samples in no triangle are drawn as points (of the automatic size); filled cells in none
+  // are dropped. Not every sample: a point is lit from its normal's side only, so behind the
+  // surface they would mottle it.
   vtkNew<vtkCellArray> loose;
-  for (std::size_t k = 0; k < pos.size(); ++k) {
+  for (std::size_t k = 0; k < m.samples; ++k) {
     if (m.used[k]) continue;
     const vtkIdType id = static_cast<vtkIdType>(k);
     loose->InsertNextCell(1, &id);
     ++out.loose_points;
   }
-  out.poly = vtkSmartPointer<vtkPolyData>::New();
-  out.poly->SetPoints(points->GetPoints());
-  out.poly->GetPointData()->ShallowCopy(points->GetPointData());
-  out.poly->SetPolys(m.polys);
+  for (std::size_t k = m.samples; k < m.pos.size(); ++k) out.filled_cells += m.used[k] != 0;
   out.poly->SetVerts(loose);
   // Point normals from the triangles (the grid's winding is consistent, so they agree with it).
   vtkNew<vtkPolyDataNormals> normals;
@@ -187,6 +308,7 @@ BuiltSurface gridSurface(vtkPolyData* points, const CloudGrid& cells, const Surf
   out.poly->GetPointData()->SetNormals(normals->GetOutput()->GetPointData()->GetNormals());
   out.from_grid = true;
   out.triangles = m.triangles;
+  if (m.facing.norm() > 1e-12) out.facing = m.facing.normalized();
   return out;
 }
 
@@ -257,21 +379,9 @@ BuiltSurface splatSurface(vtkPolyData* points, const Cloud& finite,
   out.poly->SetPoints(pts);
   out.poly->SetPolys(polys);
   // Every vertex of a splat carries its point's values (colours, labels, saliency).
-  vtkPointData* src = points->GetPointData();
-  for (int a = 0; a < src->GetNumberOfArrays(); ++a) {
-    vtkDataArray* from = src->GetArray(a);
-    if (!from || from == src->GetNormals()) continue;
-    vtkSmartPointer<vtkDataArray> to = vtkSmartPointer<vtkDataArray>::Take(from->NewInstance());
-    to->SetName(from->GetName());
-    to->SetNumberOfComponents(from->GetNumberOfComponents());
-    to->SetNumberOfTuples(static_cast<vtkIdType>(kSplatRim * n));
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int j = 0; j < kSplatRim; ++j) {
-        to->SetTuple(static_cast<vtkIdType>(kSplatRim * i + j), static_cast<vtkIdType>(i), from);
-      }
-    }
-    out.poly->GetPointData()->AddArray(to);
-  }
+  std::vector<vtkIdType> source(static_cast<std::size_t>(kSplatRim) * n);
+  for (std::size_t k = 0; k < source.size(); ++k) source[k] = static_cast<vtkIdType>(k / kSplatRim);
+  copyArrays(points->GetPointData(), source, out.poly->GetPointData());
   out.poly->GetPointData()->SetNormals(nrm);
   out.triangles = (kSplatRim - 2) * n;
   return out;

@@ -25,6 +25,17 @@ struct SurfaceParams {
   // its two ends (the shortest edge to a grid neighbour): a surface seen at 80 deg stretches an
   // edge about 6 times, a step of a few centimetres at the object's edge 10 times or more.
   double max_edge_ratio = 6.0;
+  // Display only (the data the method uses are never changed; docs/subject_view.md "The
+  // object"). Missing samples: an empty cell with samples at most `hole_reach` cells away on
+  // both sides along two grid directions, close in 3D (at most `hole_agree_ratio` times their
+  // pitch per cell), is filled by interpolation: holes up to 2 * hole_reach - 1 samples across.
+  int hole_reach = 3;
+  double hole_agree_ratio = 3.0;
+  // The depth noise (on the simulated and the Kinova capture about one grid pitch at 0.5 m)
+  // folds the triangles at grazing angles: the vertices are low-pass filtered (windowed sinc,
+  // which does not shrink; 0 iterations = off). Smaller pass band = smoother.
+  int smoothing_iterations = 20;
+  double smoothing_pass_band = 0.1;
   // Splats: radius = this share of the distance to the 6th nearest neighbour (covers all but
   // about 1% of a uniformly sampled surface), within [0.5, 3] times the median of those radii.
   double splat_scale = 0.9;
@@ -35,6 +46,11 @@ struct BuiltSurface {
   bool from_grid = false;             // triangles over the grid (else splats)
   std::size_t triangles = 0;
   std::size_t loose_points = 0;  // grid samples in no triangle, drawn as points
+  std::size_t filled_cells = 0;  // missing samples filled for display (in a triangle)
+  // Grid surfaces: the triangles' mean facing (unit, area-weighted; zero when it cancels out).
+  // The grid's winding (row down, column right, as the camera's image) makes it point towards
+  // the camera that took the capture.
+  Eigen::Vector3d facing = Eigen::Vector3d::Zero();
 };
 
 // The cells of `kept` (indices into the cloud of `points`' points, in order) on the grid: the

@@ -93,6 +93,8 @@ const char* toString(StandardView view) {
       return "bottom";
     case StandardView::kIsometric:
       return "isometric";
+    case StandardView::kCapture:
+      return "capture";
   }
   return "?";
 }

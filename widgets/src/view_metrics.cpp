@@ -74,9 +74,11 @@ GapMeasure measureGaps(const RenderedImage& image, int close_px, int tolerance) 
       squareFilter(squareFilter(mask, image.width, image.height, close_px, true), image.width,
                    image.height, close_px, false);
   GapMeasure m;
+  m.gaps.assign(mask.size(), 0);
   for (std::size_t i = 0; i < mask.size(); ++i) {
     if (!closed[i]) continue;
     ++m.outline_px;
+    m.gaps[i] = !mask[i];
     m.gap_px += !mask[i];
   }
   return m;

@@ -61,6 +61,8 @@ class CloudScene {
   bool drawnAsGridSurface() const;
   bool drawnAsSplats() const;
   std::size_t surfaceTriangles() const;  // of the surface drawn now (0 for points)
+  // Missing grid samples the drawn surface fills (display only; 0 for splats and points).
+  std::size_t surfaceFilledCells() const;
   // Throws palpate::Error when the layer's array was not given.
   void setColorLayer(ColorLayer layer);
   ColorLayer colorLayer() const;

@@ -52,7 +52,9 @@ enum class Overlay {
 };
 
 // Standard views along the base frame's axes (Z up, docs/method.md "Frames").
-enum class StandardView { kFront, kBack, kLeft, kRight, kTop, kBottom, kIsometric };
+// kCapture: from the side the capture was taken from (the drawn grid surface's mean facing, up
+// along +z), so the subject first sees what the camera saw; kIsometric when there is no grid.
+enum class StandardView { kFront, kBack, kLeft, kRight, kTop, kBottom, kIsometric, kCapture };
 const char* toString(StandardView view);
 
 }  // namespace palpate::widgets

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "palpate/widgets/offscreen_render.h"
 
@@ -14,6 +15,7 @@ namespace palpate::widgets {
 struct GapMeasure {
   std::size_t outline_px = 0;  // pixels inside the object's outline (the closed object mask)
   std::size_t gap_px = 0;      // background pixels among them
+  std::vector<char> gaps;      // per pixel (row-major), 1 = counted as a gap: to show where
   double share() const { return outline_px ? static_cast<double>(gap_px) / outline_px : 0.0; }
 };
 
