@@ -24,7 +24,10 @@ namespace {
 // A grid larger than this many cells (the object's bounding box on the grid) is not indexed
 // densely; such a cloud is drawn as splats.
 constexpr std::int64_t kMaxGridCells = 64ll * 1024 * 1024;
-constexpr int kSplatRim = 6;  // vertices of a splat (a hexagon: 4 triangles)
+// Vertices of a splat: a triangle (one triangle per point). On a software rasterizer the
+// frame goes to vertices and triangles first, then to fragments (docs/subject_view.md "Frame
+// rate"): hexagons (6 vertices, 4 triangles) drew a 20k-point object at a third of the rate.
+constexpr int kSplatRim = 3;
 
 std::vector<Eigen::Vector3f> positionsOf(vtkPolyData* poly) {
   const vtkIdType n = poly->GetNumberOfPoints();
@@ -364,9 +367,13 @@ BuiltSurface splatSurface(vtkPolyData* points, const Cloud& finite,
     const Eigen::Vector3f v = z.cross(u);  // (u, v, z) right-handed: the rim runs counter-clockwise
     const Eigen::Vector3f c = finite[i].getVector3fMap();
     const vtkIdType base = static_cast<vtkIdType>(kSplatRim * i);
+    // The polygon's inscribed circle has the splat's radius; each turned by the golden angle
+    // from the last, so neighbours' corners do not line up.
+    const float corner = radius[i] / static_cast<float>(std::cos(M_PI / kSplatRim));
+    const double spin = static_cast<double>(i) * M_PI * (3.0 - std::sqrt(5.0));
     for (int j = 0; j < kSplatRim; ++j) {
-      const float a = static_cast<float>(2.0 * M_PI * j / kSplatRim);
-      const Eigen::Vector3f p = c + radius[i] * (std::cos(a) * u + std::sin(a) * v);
+      const float a = static_cast<float>(spin + 2.0 * M_PI * j / kSplatRim);
+      const Eigen::Vector3f p = c + corner * (std::cos(a) * u + std::sin(a) * v);
       pts->SetPoint(base + j, p.x(), p.y(), p.z());
       nrm->SetTypedTuple(base + j, z.data());
     }

@@ -36,9 +36,11 @@ struct SurfaceParams {
   // which does not shrink; 0 iterations = off). Smaller pass band = smoother.
   int smoothing_iterations = 20;
   double smoothing_pass_band = 0.1;
-  // Splats: radius = this share of the distance to the 6th nearest neighbour (covers all but
-  // about 1% of a uniformly sampled surface), within [0.5, 3] times the median of those radii.
-  double splat_scale = 0.9;
+  // Splats: a triangle in the point's tangent plane whose inscribed circle's radius is this share
+  // of the distance to the 6th nearest neighbour, within [0.5, 3] times the median of those
+  // radii (on a uniform sampling every point of the surface lies within about 0.58 spacings of
+  // a sample).
+  double splat_scale = 0.6;
 };
 
 struct BuiltSurface {
