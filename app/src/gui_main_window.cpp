@@ -100,9 +100,11 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   subject_dock_->setFeatures(QDockWidget::NoDockWidgetFeatures);
   addDockWidget(Qt::RightDockWidgetArea, subject_dock_);
   layer_dock_ = operatorDock(this, "Layers", layer_panel_, Qt::LeftDockWidgetArea);
-  events_dock_ = operatorDock(this, "Events (to the session store)", buildEventLog(),
-                              Qt::RightDockWidgetArea);
-  tabifyDockWidget(subject_dock_, events_dock_);
+  // With the operator's docks on the left (the right keeps the task panel alone, so the view
+  // is not narrowed by an event log that is often a one-line note).
+  events_dock_ =
+      operatorDock(this, "Events (to the session store)", buildEventLog(), Qt::LeftDockWidgetArea);
+  tabifyDockWidget(layer_dock_, events_dock_);
   comparison_dock_ = operatorDock(this, "Comparison", comparison_, Qt::BottomDockWidgetArea);
   comparison_dock_->setVisible(false);
   inspector_ = new widgets::SupervoxelInspector(this);
@@ -218,8 +220,8 @@ void MainWindow::buildMenus() {
       QKeySequence::FullScreen);
   view->addSeparator();
   // Every dock opens and closes here (the study's dock is added once a study is open).
-  for (QDockWidget* d : {subject_dock_, layer_dock_, events_dock_, comparison_dock_,
-                         inspector_dock_}) {
+  for (QDockWidget* d :
+       {subject_dock_, layer_dock_, events_dock_, comparison_dock_, inspector_dock_}) {
     view->addAction(d->toggleViewAction());
   }
   connect(inspector_dock_->toggleViewAction(), &QAction::toggled, this, [this](bool on) {

@@ -196,6 +196,41 @@ TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
   std::cout << "splat gaps " << 100 * splats.share() << "%\n";
   EXPECT_GT(splats.outline_px, 50000u);
   EXPECT_LE(splats.share(), 0.02);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 4u * 4000);  // hexagons: 4 triangles each
+  // A dense cloud: one triangle a splat (the frame rate), still without gaps.
+  s.view->setCloud(sphereCloud(12000));
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 12000u);
+  const GapMeasure dense = measureGaps(s.frame());
+  std::cout << "dense splat gaps " << 100 * dense.share() << "%\n";
+  EXPECT_LE(dense.share(), 0.02);
+}
+
+TEST(ViewSurface, TheObjectIsFramedClearOfTheColourBar) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // A wide object (a sphere stretched 3 times along x): the view's width limits the framing.
+  auto wide = std::make_shared<Cloud>(*sphereCloud(3000));
+  for (PointT& q : *wide) q.x *= 3.0f;
+  auto rightEdge = [&] {
+    const ViewProjection view = s.view->projection();
+    double right = 0.0;
+    for (const PointT& q : *wide) {
+      Eigen::Vector2d px;
+      double depth = 0;
+      if (view.project(q.getVector3fMap().cast<double>(), px, depth))
+        right = std::max(right, px.x());
+    }
+    return right / view.width;
+  };
+  s.view->setOverlayVisible(Overlay::kColorBar, false);  // as in subject mode
+  s.view->setCloud(wide);
+  s.view->setStandardView(StandardView::kFront);
+  const double without = rightEdge();
+  s.view->setOverlayVisible(Overlay::kColorBar, true);  // the operator's: the bar from 0.88
+  s.view->setStandardView(StandardView::kFront);
+  const double with = rightEdge();
+  EXPECT_GT(without, 0.9);
+  EXPECT_LT(with, 0.87);
 }
 
 TEST(ViewSurface, ASimulatedSubjectClicksEveryListedMarkOfADensePoolAndGetsEachOne) {

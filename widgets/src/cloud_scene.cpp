@@ -38,7 +38,7 @@ vtkSmartPointer<vtkUnsignedCharArray> colourArray(const char* name, std::size_t 
 
 constexpr double kBackground[3] = {0.16, 0.17, 0.20};
 // Points kept for framing and spacing (a deterministic stride over the finite points).
-constexpr std::size_t kSamplePoints = 4000;
+constexpr std::size_t kSamplePoints = 50000;
 
 // Median nearest-neighbour distance over up to 1000 points of the cloud (m); 0 for < 2 points.
 double medianSpacing(const Cloud& cloud, const std::vector<int>& finite) {
@@ -98,7 +98,7 @@ CloudScene::Impl::Impl(vtkRenderer* r)
   poses_mapper->SetScalarModeToUseCellData();
   poses_mapper->SetColorModeToDirectScalars();
   poses_actor->SetMapper(poses_mapper);
-  poses_actor->GetProperty()->SetLineWidth(3.0f);
+  poses_actor->GetProperty()->SetLineWidth(2.0f);
   poses_actor->GetProperty()->LightingOff();
 
   renderer->AddActor(cloud_actor);
@@ -371,7 +371,8 @@ bool CloudScene::surfaceShading() const { return impl_->shading.enabled(); }
 
 void CloudScene::setTactilePoses(const std::vector<TactilePose>& poses) {
   Impl& d = *impl_;
-  // Fig. 3: each pose as small axes; the approach (2 cm) ends at the surface point.
+  // Fig. 3: each pose as small axes; the approach (1 cm, 2 px) ends at the surface point. (2 cm
+  // at 3 px hatched the object in the operator's view.)
   std::vector<Eigen::Vector3d> ends;
   auto colours = colourArray("colours", 3 * poses.size());
   vtkIdType cell = 0;
@@ -382,12 +383,12 @@ void CloudScene::setTactilePoses(const std::vector<TactilePose>& poses) {
                    static_cast<std::uint8_t>(main[2] / 2)};
     const Eigen::Vector3d o = pose.frame.translation();
     const Eigen::Matrix3d r = pose.frame.linear();
-    ends.push_back(o - 0.02 * r.col(0));
+    ends.push_back(o - 0.01 * r.col(0));
     ends.push_back(o);
     ends.push_back(o);
-    ends.push_back(o + 0.01 * r.col(1));
+    ends.push_back(o + 0.005 * r.col(1));
     ends.push_back(o);
-    ends.push_back(o + 0.01 * r.col(2));
+    ends.push_back(o + 0.005 * r.col(2));
     colours->SetTypedTuple(cell++, main.data());
     colours->SetTypedTuple(cell++, dim.data());
     colours->SetTypedTuple(cell++, dim.data());

@@ -15,6 +15,9 @@ namespace palpate::widgets {
 namespace {
 // The object fills this share of the view's height or width when framed.
 constexpr double kFrameFill = 0.85;
+// Across, with the colour bar (from 0.88 of the width): the object's half-width at most this
+// share of the view's half-width, so it ends at 0.86.
+constexpr double kBarFreeFill = 0.72;
 }  // namespace
 
 // The camera's clipping range over the cloud and the overlays (the shared camera's range must
@@ -74,7 +77,11 @@ void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector
     return;
   }
   const double ty = std::tan(0.5 * cam->GetViewAngle() * M_PI / 180.0) * kFrameFill;
-  const double tx = ty * aspect();
+  // With the colour bar enabled (operator), the object stays left of its strip whatever the
+  // layer, so switching to saliency neither covers the object nor moves the camera.
+  const double tx =
+      ty * aspect() *
+      (visible[static_cast<int>(Overlay::kColorBar)] ? kBarFreeFill / kFrameFill : 1.0);
   // For a focal point: the smallest distance that holds every sample in the view, and, seen
   // from `from` (0: not yet known), the middle of the samples' projected extent (tangents).
   struct Fit {

@@ -24,10 +24,12 @@ namespace {
 // A grid larger than this many cells (the object's bounding box on the grid) is not indexed
 // densely; such a cloud is drawn as splats.
 constexpr std::int64_t kMaxGridCells = 64ll * 1024 * 1024;
-// Vertices of a splat: a triangle (one triangle per point). On a software rasterizer the
-// frame goes to vertices and triangles first, then to fragments (docs/subject_view.md "Frame
-// rate"): hexagons (6 vertices, 4 triangles) drew a 20k-point object at a third of the rate.
-constexpr int kSplatRim = 3;
+// Vertices of a splat: a hexagon (4 triangles) up to kHexagonSplats points, else a triangle. On
+// a software rasterizer the frame goes to vertices and triangles first, then to fragments
+// (docs/subject_view.md "Frame rate"): hexagons drew a 20k-point object at two thirds of the
+// triangles' rate; on a sparse cloud a triangle's corners show.
+constexpr std::size_t kHexagonSplats = 10000;
+int splatRim(std::size_t points) { return points <= kHexagonSplats ? 6 : 3; }
 
 std::vector<Eigen::Vector3f> positionsOf(vtkPolyData* poly) {
   const vtkIdType n = poly->GetNumberOfPoints();
@@ -349,16 +351,17 @@ BuiltSurface splatSurface(vtkPolyData* points, const Cloud& finite,
     return out;
   }
   const std::vector<float> radius = splatRadii(finite, params);
+  const int rim = splatRim(n);
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToFloat();
-  pts->SetNumberOfPoints(static_cast<vtkIdType>(kSplatRim * n));
+  pts->SetNumberOfPoints(static_cast<vtkIdType>(rim * n));
   vtkNew<vtkFloatArray> nrm;
   nrm->SetName("normals");
   nrm->SetNumberOfComponents(3);
-  nrm->SetNumberOfTuples(static_cast<vtkIdType>(kSplatRim * n));
+  nrm->SetNumberOfTuples(static_cast<vtkIdType>(rim * n));
   vtkNew<vtkCellArray> polys;
-  polys->AllocateExact(static_cast<vtkIdType>((kSplatRim - 2) * n),
-                       static_cast<vtkIdType>(3 * (kSplatRim - 2) * n));
+  polys->AllocateExact(static_cast<vtkIdType>((rim - 2) * n),
+                       static_cast<vtkIdType>(3 * (rim - 2) * n));
   for (std::size_t i = 0; i < n; ++i) {
     Eigen::Vector3f z = normals[i];
     if (!z.allFinite() || z.squaredNorm() < 1e-12f) z = Eigen::Vector3f::UnitZ();
@@ -366,18 +369,18 @@ BuiltSurface splatSurface(vtkPolyData* points, const Cloud& finite,
     const Eigen::Vector3f u = z.unitOrthogonal();
     const Eigen::Vector3f v = z.cross(u);  // (u, v, z) right-handed: the rim runs counter-clockwise
     const Eigen::Vector3f c = finite[i].getVector3fMap();
-    const vtkIdType base = static_cast<vtkIdType>(kSplatRim * i);
+    const vtkIdType base = static_cast<vtkIdType>(rim * i);
     // The polygon's inscribed circle has the splat's radius; each turned by the golden angle
     // from the last, so neighbours' corners do not line up.
-    const float corner = radius[i] / static_cast<float>(std::cos(M_PI / kSplatRim));
+    const float corner = radius[i] / static_cast<float>(std::cos(M_PI / rim));
     const double spin = static_cast<double>(i) * M_PI * (3.0 - std::sqrt(5.0));
-    for (int j = 0; j < kSplatRim; ++j) {
-      const float a = static_cast<float>(spin + 2.0 * M_PI * j / kSplatRim);
+    for (int j = 0; j < rim; ++j) {
+      const float a = static_cast<float>(spin + 2.0 * M_PI * j / rim);
       const Eigen::Vector3f p = c + corner * (std::cos(a) * u + std::sin(a) * v);
       pts->SetPoint(base + j, p.x(), p.y(), p.z());
       nrm->SetTypedTuple(base + j, z.data());
     }
-    for (int j = 1; j + 1 < kSplatRim; ++j) {
+    for (int j = 1; j + 1 < rim; ++j) {
       const vtkIdType ids[3] = {base, base + j, base + j + 1};
       polys->InsertNextCell(3, ids);
     }
@@ -386,11 +389,11 @@ BuiltSurface splatSurface(vtkPolyData* points, const Cloud& finite,
   out.poly->SetPoints(pts);
   out.poly->SetPolys(polys);
   // Every vertex of a splat carries its point's values (colours, labels, saliency).
-  std::vector<vtkIdType> source(static_cast<std::size_t>(kSplatRim) * n);
-  for (std::size_t k = 0; k < source.size(); ++k) source[k] = static_cast<vtkIdType>(k / kSplatRim);
+  std::vector<vtkIdType> source(static_cast<std::size_t>(rim) * n);
+  for (std::size_t k = 0; k < source.size(); ++k) source[k] = static_cast<vtkIdType>(k / rim);
   copyArrays(points->GetPointData(), source, out.poly->GetPointData());
   out.poly->GetPointData()->SetNormals(nrm);
-  out.triangles = (kSplatRim - 2) * n;
+  out.triangles = (rim - 2) * n;
   return out;
 }
 

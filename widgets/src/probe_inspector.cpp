@@ -164,7 +164,9 @@ void ProbeInspector::rebuild() {
     oracle->setFirstColumnSpanned(true);
     oracle->setFlags(Qt::ItemIsEnabled);
   }
-  tree_->resizeColumnToContents(1);
+  // Outcome and entropy as wide as their header and values ("Entropy (bits)" was cut); the
+  // grasp column keeps its width (the set names), the cosine stretches.
+  for (int c = 1; c + 1 < tree_->columnCount(); ++c) tree_->resizeColumnToContents(c);
   rebuilding_ = false;
 }
 
