@@ -64,6 +64,7 @@ void MainWindow::openStudy() {
     operator_dock_ = operatorDock(this, "Study", operator_panel_, Qt::LeftDockWidgetArea);
     tabifyDockWidget(operator_dock_, layer_dock_);
     tabifyDockWidget(operator_dock_, inspector_dock_);
+    tabifyDockWidget(operator_dock_, events_dock_);
     if (view_menu_) view_menu_->addAction(operator_dock_->toggleViewAction());
     resizeDocks({operator_dock_}, {430}, Qt::Horizontal);  // the navigator's columns legible
     QTimer::singleShot(0, operator_dock_, &QWidget::raise);  // once the tabs exist
