@@ -222,15 +222,25 @@ TEST(ViewSurface, TheObjectIsFramedClearOfTheColourBar) {
     }
     return right / view.width;
   };
-  s.view->setOverlayVisible(Overlay::kColorBar, false);  // as in subject mode
-  s.view->setCloud(wide);
+  PointLayers layers;
+  layers.saliency.assign(wide->size(), 0.5f);
+  s.view->setCloud(wide, layers);
   s.view->setStandardView(StandardView::kFront);
-  const double without = rightEdge();
-  s.view->setOverlayVisible(Overlay::kColorBar, true);  // the operator's: the bar from 0.88
-  s.view->setStandardView(StandardView::kFront);
+  const double without = rightEdge();  // RGB: no colour bar
+  // The operator's saliency layer shows the bar (from 0.88 of the width): the untouched camera
+  // is framed again, clear of it; back to RGB, framed as before.
+  s.view->setColorLayer(ColorLayer::kSaliency);
   const double with = rightEdge();
   EXPECT_GT(without, 0.9);
   EXPECT_LT(with, 0.87);
+  s.view->setColorLayer(ColorLayer::kRgb);
+  EXPECT_NEAR(rightEdge(), without, 1e-6);
+  // A camera the user moved is left where it is.
+  CameraPose moved = s.view->cameraPose();
+  moved.position += Eigen::Vector3d(0.01, 0, 0);
+  s.view->setCameraPose(moved);
+  s.view->setColorLayer(ColorLayer::kSaliency);
+  EXPECT_TRUE(s.view->cameraPose().approx(moved, 1e-12));
 }
 
 TEST(ViewSurface, ASimulatedSubjectClicksEveryListedMarkOfADensePoolAndGetsEachOne) {

@@ -77,11 +77,8 @@ void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector
     return;
   }
   const double ty = std::tan(0.5 * cam->GetViewAngle() * M_PI / 180.0) * kFrameFill;
-  // With the colour bar enabled (operator), the object stays left of its strip whatever the
-  // layer, so switching to saliency neither covers the object nor moves the camera.
-  const double tx =
-      ty * aspect() *
-      (visible[static_cast<int>(Overlay::kColorBar)] ? kBarFreeFill / kFrameFill : 1.0);
+  // With the colour bar shown (operator, saliency), the object stays left of its strip.
+  const double tx = ty * aspect() * (color_bar->GetVisibility() ? kBarFreeFill / kFrameFill : 1.0);
   // For a focal point: the smallest distance that holds every sample in the view, and, seen
   // from `from` (0: not yet known), the middle of the samples' projected extent (tangents).
   struct Fit {
@@ -127,6 +124,23 @@ void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector
     cam->SetParallelScale(std::max(half, 1e-3) / kFrameFill);
   }
   resetClipping();
+  framed = true;
+  framed_position = pos;
+  framed_focal = focal;
+}
+
+// Re-frames along the same direction when the camera is still where frame() put it (the colour
+// bar came or went); a camera the user moved stays.
+void CloudScene::Impl::reframeIfUntouched() {
+  if (!framed || !has_cloud) return;
+  vtkCamera* cam = renderer->GetActiveCamera();
+  Eigen::Vector3d pos, focal, up;
+  cam->GetPosition(pos.data());
+  cam->GetFocalPoint(focal.data());
+  cam->GetViewUp(up.data());
+  const double tol = 1e-9 * std::max(1.0, (pos - focal).norm());
+  if ((pos - framed_position).norm() > tol || (focal - framed_focal).norm() > tol) return;
+  frame(pos - focal, up);
 }
 
 void CloudScene::resetView() {

@@ -118,6 +118,10 @@ struct CloudScene::Impl {
   double pixelsPerMetre(int h) const;
   double aspect() const;
   void frame(const Eigen::Vector3d& back, const Eigen::Vector3d& up);
+  // The camera as frame() left it (position, focal point), to tell whether the user moved it.
+  bool framed = false;
+  Eigen::Vector3d framed_position = Eigen::Vector3d::Zero(), framed_focal = framed_position;
+  void reframeIfUntouched();
   // cloud_scene.cpp
   void buildDisplay();
 
@@ -170,8 +174,11 @@ struct CloudScene::Impl {
 
   void updateVisibility() {
     cloud_actor->SetVisibility(has_cloud);
-    color_bar->SetVisibility(has_cloud && layer == ColorLayer::kSaliency &&
-                             visible[static_cast<int>(Overlay::kColorBar)]);
+    const bool bar = has_cloud && layer == ColorLayer::kSaliency &&
+                     visible[static_cast<int>(Overlay::kColorBar)];
+    const bool was = color_bar->GetVisibility() != 0;
+    color_bar->SetVisibility(bar);
+    if (bar != was) reframeIfUntouched();  // the bar's strip is kept free of the object
     poses_actor->SetVisibility(visible[static_cast<int>(Overlay::kTactilePoses)]);
     grasp_layers.setVisibility(visible[static_cast<int>(Overlay::kPool)],
                                visible[static_cast<int>(Overlay::kSubjectPicks)],
