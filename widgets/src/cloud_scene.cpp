@@ -141,6 +141,9 @@ CloudScene::~CloudScene() {
 void CloudScene::updateForCamera(int width, int height) {
   Impl& d = *impl_;
   if (width <= 0 || height <= 0) return;
+  // The view changed shape (docks opened, the window resized) under a camera nobody moved:
+  // framed again for the new shape.
+  if (d.framed && std::abs(d.aspect() - d.framed_aspect) > 1e-6) d.reframeIfUntouched();
   d.resetClipping();
   d.updatePointSize(height);
   d.updateDimmed(width, height, *this);

@@ -127,6 +127,7 @@ void CloudScene::Impl::frame(const Eigen::Vector3d& back_in, const Eigen::Vector
   framed = true;
   framed_position = pos;
   framed_focal = focal;
+  framed_aspect = aspect();
 }
 
 // Re-frames along the same direction when the camera is still where frame() put it (the colour

@@ -121,6 +121,7 @@ struct CloudScene::Impl {
   // The camera as frame() left it (position, focal point), to tell whether the user moved it.
   bool framed = false;
   Eigen::Vector3d framed_position = Eigen::Vector3d::Zero(), framed_focal = framed_position;
+  double framed_aspect = 0.0;  // the view's width / height then
   void reframeIfUntouched();
   // cloud_scene.cpp
   void buildDisplay();
