@@ -136,6 +136,40 @@ CloudPtr withHoles(CloudPtr cloud, const std::vector<std::pair<int, int>>& holes
   return cloud;
 }
 
+TEST(ViewMetrics, GapsCountBackgroundInsideTheClosedOutlineAndMarkWhereItIs) {
+  // A 100 x 100 px object on the background with a 4 px wide, 80 px long slit through its
+  // middle: the 12 px closing takes the slit into the outline, and only its pixels are gaps.
+  RenderedImage img;
+  img.width = 300;
+  img.height = 200;
+  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+  auto set = [&](int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    std::uint8_t* p = img.rgb.data() + 3 * (static_cast<std::size_t>(y) * img.width + x);
+    p[0] = r, p[1] = g, p[2] = b;
+  };
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const bool object = x >= 50 && x < 150 && y >= 50 && y < 150;
+      const bool slit = x >= 98 && x < 102 && y >= 60 && y < 140;
+      if (object && !slit) {
+        set(x, y, 200, 100, 50);
+      } else {
+        set(x, y, 41, 43, 51);
+      }
+    }
+  }
+  const GapMeasure m = measureGaps(img);
+  EXPECT_EQ(m.outline_px, 100u * 100u);
+  EXPECT_EQ(m.gap_px, 4u * 80u);
+  ASSERT_EQ(m.gaps.size(), static_cast<std::size_t>(img.width) * img.height);
+  std::size_t marked = 0;
+  for (char g : m.gaps) marked += g != 0;
+  EXPECT_EQ(marked, m.gap_px);
+  EXPECT_TRUE(m.gaps[100 * img.width + 99]);   // in the slit
+  EXPECT_FALSE(m.gaps[100 * img.width + 60]);  // on the object
+  EXPECT_FALSE(m.gaps[10 * img.width + 10]);   // outside
+}
+
 TEST(ViewSurface, SmallHolesAreFilledForDisplayButNotAcrossADepthJump) {
   PALPATE_REQUIRE_DISPLAY();
   Shown s;
