@@ -182,6 +182,11 @@ TEST(ViewSurface, SmallHolesAreFilledForDisplayButNotAcrossADepthJump) {
   s.view->setCloud(withHoles(organizedBump(40, 40, 20, 0.05), {{10, 19}, {10, 20}}));
   EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 0u);
   EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 38 - 4);
+  // A missing sample on the grid's border: only the pair along the border agrees, so it is not
+  // filled (the outline is not grown); its two blocks lose a triangle each.
+  s.view->setCloud(withHoles(organizedBump(40, 40), {{10, 0}}));
+  EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 0u);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 39 - 2);
   // A 7 x 7 hole is wider than the filling reaches (3 samples each way): its middle stays open.
   std::vector<std::pair<int, int>> big;
   for (int r = 15; r < 22; ++r) {
