@@ -125,6 +125,107 @@ TEST(ViewSurface, NoSkinAcrossADepthJump) {
   EXPECT_THROW(s.view->setCloud(flat, {}, cells), Error);
 }
 
+// Missing samples: `holes` (row, col) set to NaN.
+CloudPtr withHoles(CloudPtr cloud, const std::vector<std::pair<int, int>>& holes) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& [r, c] : holes) {
+    PointT& p = cloud->at(static_cast<std::size_t>(r) * cloud->width + c);
+    p.x = p.y = p.z = nan;
+  }
+  cloud->is_dense = false;
+  return cloud;
+}
+
+TEST(ViewMetrics, GapsCountBackgroundInsideTheClosedOutlineAndMarkWhereItIs) {
+  // A 100 x 100 px object on the background with a 4 px wide, 80 px long slit through its
+  // middle: the 12 px closing takes the slit into the outline, and only its pixels are gaps.
+  RenderedImage img;
+  img.width = 300;
+  img.height = 200;
+  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+  auto set = [&](int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    std::uint8_t* p = img.rgb.data() + 3 * (static_cast<std::size_t>(y) * img.width + x);
+    p[0] = r, p[1] = g, p[2] = b;
+  };
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const bool object = x >= 50 && x < 150 && y >= 50 && y < 150;
+      const bool slit = x >= 98 && x < 102 && y >= 60 && y < 140;
+      if (object && !slit) {
+        set(x, y, 200, 100, 50);
+      } else {
+        set(x, y, 41, 43, 51);
+      }
+    }
+  }
+  const GapMeasure m = measureGaps(img);
+  EXPECT_EQ(m.outline_px, 100u * 100u);
+  EXPECT_EQ(m.gap_px, 4u * 80u);
+  ASSERT_EQ(m.gaps.size(), static_cast<std::size_t>(img.width) * img.height);
+  std::size_t marked = 0;
+  for (char g : m.gaps) marked += g != 0;
+  EXPECT_EQ(marked, m.gap_px);
+  EXPECT_TRUE(m.gaps[100 * img.width + 99]);   // in the slit
+  EXPECT_FALSE(m.gaps[100 * img.width + 60]);  // on the object
+  EXPECT_FALSE(m.gaps[10 * img.width + 10]);   // outside
+}
+
+TEST(ViewSurface, SmallHolesAreFilledForDisplayButNotAcrossADepthJump) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // Two missing samples side by side in a smooth surface: both filled, every triangle drawn.
+  s.view->setCloud(withHoles(organizedBump(40, 40), {{10, 19}, {10, 20}}));
+  EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 2u);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 39);
+  // The same two at a 5 cm step (columns >= 20 lifted): only the vertical pair agrees for
+  // either, so neither is filled; the four blocks beside them lose one triangle each.
+  s.view->setCloud(withHoles(organizedBump(40, 40, 20, 0.05), {{10, 19}, {10, 20}}));
+  EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 0u);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 38 - 4);
+  // A missing sample on the grid's border: only the pair along the border agrees, so it is not
+  // filled (the outline is not grown); its two blocks lose a triangle each.
+  s.view->setCloud(withHoles(organizedBump(40, 40), {{10, 0}}));
+  EXPECT_EQ(s.view->scene()->surfaceFilledCells(), 0u);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 2u * 39 * 39 - 2);
+  // A 7 x 7 hole is wider than the filling reaches (3 samples each way): its middle stays open.
+  std::vector<std::pair<int, int>> big;
+  for (int r = 15; r < 22; ++r) {
+    for (int c = 15; c < 22; ++c) big.emplace_back(r, c);
+  }
+  s.view->setCloud(withHoles(organizedBump(40, 40), big));
+  EXPECT_LT(s.view->scene()->surfaceFilledCells(), big.size());
+  EXPECT_LT(s.view->scene()->surfaceTriangles(), 2u * 39 * 39);
+  // The data are not changed: the view's cloud keeps its NaN samples.
+  EXPECT_FALSE(std::isfinite((*s.view->cloud())[15 * 40 + 18].x));
+}
+
+TEST(ViewSurface, AGridSurfaceIsFirstSeenFromItsCaptureSideAndCentred) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // Organized as an image (row down = +y, column right = +x) of a camera at -z looking at +z.
+  s.view->setCloud(organizedBump(40, 40));
+  const CameraPose p = s.view->cameraPose();
+  EXPECT_NEAR((p.position - p.focal_point).normalized().z(), -1.0, 1e-6);
+  // A quarter of a sphere shell (z > 0.05, y < 0), as splats seen isometrically: its box's
+  // centre is not the middle of what is seen; the framing centres the projected extent.
+  auto quarter = std::make_shared<Cloud>();
+  for (const PointT& q : *sphereCloud(4000)) {
+    if (q.z > 0.05f && q.y < 0.0f) quarter->push_back(q);
+  }
+  s.view->setCloud(quarter);
+  const QWidget* w = s.view->renderWidget();
+  const ViewProjection view = s.view->projection();
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (const PointT& q : *quarter) {
+    Eigen::Vector2d px;
+    double depth = 0;
+    ASSERT_TRUE(view.project(q.getVector3fMap().cast<double>(), px, depth));
+    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], px[k]), hi[k] = std::max(hi[k], px[k]);
+  }
+  EXPECT_NEAR(0.5 * (lo[0] + hi[0]), 0.5 * w->width(), 0.02 * w->width());
+  EXPECT_NEAR(0.5 * (lo[1] + hi[1]), 0.5 * w->height(), 0.02 * w->height());
+}
+
 TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
   PALPATE_REQUIRE_DISPLAY();
   Shown s;
@@ -134,6 +235,51 @@ TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
   std::cout << "splat gaps " << 100 * splats.share() << "%\n";
   EXPECT_GT(splats.outline_px, 50000u);
   EXPECT_LE(splats.share(), 0.02);
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 4u * 4000);  // hexagons: 4 triangles each
+  // A dense cloud: one triangle a splat (the frame rate), still without gaps.
+  s.view->setCloud(sphereCloud(12000));
+  EXPECT_EQ(s.view->scene()->surfaceTriangles(), 12000u);
+  const GapMeasure dense = measureGaps(s.frame());
+  std::cout << "dense splat gaps " << 100 * dense.share() << "%\n";
+  EXPECT_LE(dense.share(), 0.02);
+}
+
+TEST(ViewSurface, TheObjectIsFramedClearOfTheColourBar) {
+  PALPATE_REQUIRE_DISPLAY();
+  Shown s;
+  // A wide object (a sphere stretched 3 times along x): the view's width limits the framing.
+  auto wide = std::make_shared<Cloud>(*sphereCloud(3000));
+  for (PointT& q : *wide) q.x *= 3.0f;
+  auto rightEdge = [&] {
+    const ViewProjection view = s.view->projection();
+    double right = 0.0;
+    for (const PointT& q : *wide) {
+      Eigen::Vector2d px;
+      double depth = 0;
+      if (view.project(q.getVector3fMap().cast<double>(), px, depth))
+        right = std::max(right, px.x());
+    }
+    return right / view.width;
+  };
+  PointLayers layers;
+  layers.saliency.assign(wide->size(), 0.5f);
+  s.view->setCloud(wide, layers);
+  s.view->setStandardView(StandardView::kFront);
+  const double without = rightEdge();  // RGB: no colour bar
+  // The operator's saliency layer shows the bar (from 0.88 of the width): the untouched camera
+  // is framed again, clear of it; back to RGB, framed as before.
+  s.view->setColorLayer(ColorLayer::kSaliency);
+  const double with = rightEdge();
+  EXPECT_GT(without, 0.9);
+  EXPECT_LT(with, 0.87);
+  s.view->setColorLayer(ColorLayer::kRgb);
+  EXPECT_NEAR(rightEdge(), without, 1e-6);
+  // A camera the user moved is left where it is.
+  CameraPose moved = s.view->cameraPose();
+  moved.position += Eigen::Vector3d(0.01, 0, 0);
+  s.view->setCameraPose(moved);
+  s.view->setColorLayer(ColorLayer::kSaliency);
+  EXPECT_TRUE(s.view->cameraPose().approx(moved, 1e-12));
 }
 
 TEST(ViewSurface, ASimulatedSubjectClicksEveryListedMarkOfADensePoolAndGetsEachOne) {
