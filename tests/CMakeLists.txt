@@ -73,7 +73,8 @@ if(PALPATE_BUILD_GUI)
   # resource paths come from tests/widgets/gui_resources_util.cpp (the source tree's resources/).
   target_sources(palpate_widgets_tests PRIVATE
     ${CMAKE_SOURCE_DIR}/app/src/gui_main_window.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_study.cpp
-    ${CMAKE_SOURCE_DIR}/app/src/gui_subject_mode.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_inputs.cpp)
+    ${CMAKE_SOURCE_DIR}/app/src/gui_subject_mode.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_inputs.cpp
+    ${CMAKE_SOURCE_DIR}/app/src/gui_annotate.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_annotate_study.cpp)
   target_include_directories(palpate_widgets_tests PRIVATE ${CMAKE_SOURCE_DIR}/app/src)
   target_compile_definitions(palpate_widgets_tests PRIVATE
     PALPATE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")

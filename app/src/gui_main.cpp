@@ -9,6 +9,7 @@
 #include <QTimer>
 
 #include "command_registry.h"
+#include "gui_annotate.h"
 #include "gui_commands.h"
 #include "gui_inputs.h"
 #include "gui_main_window.h"
@@ -143,7 +144,23 @@ const RegisterCommand kRegister("gui", [](CLI::App& parent) {
   cmd->add_option("--quit-after", o->quit_after_ms,
                   "Quit after this many ms (tests); with --auto-run, counted from when the trial "
                   "is ready");
+  cmd->add_flag("--annotate", o->annotate,
+                "File mode: paint --cloud's points where touching would tell the most; Confirm "
+                "writes --out (a PLY with a per-vertex label; an existing one is continued)");
+  cmd->add_option("--out", o->annotate_out, "With --annotate: the labels PLY to write");
   cmd->callback([o] {
+    if (!o->annotate_out.empty() && !o->annotate) {
+      std::cerr << "palpate gui: --out is the labels file of --annotate; add --annotate\n";
+      std::exit(2);
+    }
+    if (o->annotate) {
+      try {
+        loadAnnotationInput(o->cloud, o->annotate_out);  // refused before any window opens
+      } catch (const Error& e) {
+        std::cerr << "palpate gui --annotate: " << e.what() << "\n";
+        std::exit(2);
+      }
+    }
     const int code = runGui(*o, "palpate");
     if (code != 0) std::exit(code);
   });

@@ -36,9 +36,12 @@ struct GuiOptions {
   std::string markers_out;
   std::string object_style = "surface";  // surface | points (CloudView::setObjectStyle)
   int quit_after_ms = -1;       // >= 0: close by itself (tests, screenshots)
+  // `--annotate`: paint `cloud` and write the labels to `annotate_out` on Confirm (gui_annotate.h).
+  bool annotate = false;
+  std::string annotate_out;
 
   bool fileMode() const {
-    return !cloud.empty() || !layers_from.empty() || !pool.empty() || !poses.empty() ||
+    return annotate || !cloud.empty() || !layers_from.empty() || !pool.empty() || !poses.empty() ||
            !selection.empty() || synthetic_pool > 0;
   }
 };

@@ -19,6 +19,7 @@
 #include <QVBoxLayout>
 #include <nlohmann/json.hpp>
 
+#include "gui_annotate.h"
 #include "gui_inputs.h"
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
@@ -164,6 +165,18 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(selection_, &widgets::SubjectSelection::refused, this,
           [this](const QString& why) { statusBar()->showMessage(why, 4000); });
   buildMenus();
+  annotation_ = new AnnotationSession(this, view_);
+  connect(annotation_, &AnnotationSession::sceneTaken, this, [this] {
+    // An annotation scene has the view: no grasp trial, pool or picks behind it.
+    scene_trial_ = 0;
+    selection_trial_ = 0;
+    practice_ = false;
+    model_->setGrasps({});
+    model_->setAlgorithmPickIds({});
+  });
+  connect(annotation_, &AnnotationSession::subjectModeRequested, this,
+          [this](bool subject) { setSubjectMode(subject); });
+  connect(annotation_, &AnnotationSession::message, this, &MainWindow::showMessage);
   if (!view_->glAvailable())
     showMessage("3D view unavailable: " + view_->unavailableReason(), true);
   if (!options_.events_out.empty()) {
@@ -264,6 +277,19 @@ void MainWindow::showMessage(const QString& text, bool error) {
 }
 
 void MainWindow::start() {
+  if (options_.annotate) {
+    try {
+      annotation_->startFile(loadAnnotationInput(options_.cloud, options_.annotate_out),
+                             options_.annotate_out);
+      statusBar()->showMessage(QString("%1: %2 points to paint")
+                                   .arg(QString::fromStdString(options_.cloud))
+                                   .arg(view_->cloud() ? view_->cloud()->size() : 0));
+    } catch (const Error& e) {
+      showMessage(e.what(), true);
+    }
+    setSubjectMode(options_.mode == "subject");
+    return;
+  }
   if (options_.fileMode()) {
     loadInputs();
   } else {
@@ -355,6 +381,7 @@ void MainWindow::loadInputs() {
 }
 
 void MainWindow::startPractice() {
+  annotation_->end();
   try {
     const LoadedCloud loaded =
         loadCloud((std::filesystem::path(samplesDir()) / kDefaultObject).string());

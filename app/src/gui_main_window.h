@@ -33,6 +33,8 @@ struct SubjectEvent;
 
 namespace palpate::app {
 
+class AnnotationSession;
+
 // A dock of the operator's: its content in a scroll area, closable, listed in the View menu.
 QDockWidget* operatorDock(QMainWindow* window, const QString& title, QWidget* content,
                           Qt::DockWidgetArea area);
@@ -74,6 +76,8 @@ class MainWindow : public QMainWindow {
   bool selectionRunning() const;
   bool subjectMode() const { return subject_mode_; }
   bool autoRunning() const { return auto_running_; }
+  // The annotation task's panel, brush and operator dock (gui_annotate.h).
+  AnnotationSession* annotation() const { return annotation_; }
 
  signals:
   // --auto-run: the trial's scene is shown (and handed to the subject in subject mode), or the
@@ -140,6 +144,7 @@ class MainWindow : public QMainWindow {
   // Which operator docks were open when the view went to the subject (restored on return).
   std::map<QDockWidget*, bool> operator_docks_;
   QWidget* events_hidden_ = nullptr;  // shown instead of the log while picks are hidden
+  AnnotationSession* annotation_ = nullptr;
 };
 
 }  // namespace palpate::app

@@ -13,6 +13,7 @@
 #include <QTimer>
 #include <QUndoStack>
 
+#include "gui_annotate.h"
 #include "gui_main_window.h"
 #include "palpate/core/error.h"
 #include "palpate/study/study_definition.h"
@@ -107,8 +108,21 @@ void MainWindow::openStudy() {
         break;
       }
     }
+    annotation_->attachStudy(study_);  // its dock when the study has annotation trials
     if (start || last_done) operator_panel_->selectTrial(start ? start : last_done);
     refreshResults();
+    if (options_.auto_run && !start && annotation_->operatorDock()) {
+      // An annotation-only study: its first trial not yet confirmed goes to the subject.
+      auto_running_ = true;
+      auto done = [this] {
+        if (!auto_running_) return;
+        auto_running_ = false;
+        emit autoRunDone();
+      };
+      connect(study_, &widgets::StudyController::finished, this, done);
+      connect(study_, &widgets::StudyController::failed, this, done);
+      annotation_->handToSubject();
+    }
     if (options_.auto_run && start) {  // a trial still to do
       auto_running_ = true;
       const bool subject = options_.mode == "subject";
@@ -137,6 +151,7 @@ void MainWindow::openStudy() {
 }
 
 void MainWindow::showTrialScene(const widgets::TrialScene& scene) {
+  annotation_->end();
   try {
     scene_trial_ = scene.trial_id;
     practice_ = false;

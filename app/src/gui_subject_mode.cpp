@@ -17,6 +17,7 @@
 #include <QStatusBar>
 #include <QTimer>
 
+#include "gui_annotate.h"
 #include "gui_main_window.h"
 #include "palpate/core/error.h"
 #include "palpate/widgets/cloud_view.h"
@@ -87,15 +88,19 @@ void MainWindow::applyMode(bool subject) {
     for (QDockWidget* d : operatorDocks()) d->setVisible(false);
     message_->setVisible(false);  // their notices go to the task panel (the view keeps its size)
   }
-  subject_dock_->setVisible(true);
-  subject_dock_->raise();
+  // The grasp task's panel, or the annotation task's while the view holds a painting.
+  subject_dock_->setVisible(!annotation_->painting());
+  if (!annotation_->painting()) subject_dock_->raise();
+  annotation_->applyMode(subject);
   menuBar()->setVisible(!subject);
   statusBar()->setVisible(!subject);  // it names the study, the backend and n_a's source
   view_->setOverlayVisible(Overlay::kAlgorithmPicks, !subject);
   view_->setOverlayVisible(Overlay::kTactilePoses, !subject);
   view_->setOverlayVisible(Overlay::kColorBar, !subject);
   if (subject && view_->colorLayer() != ColorLayer::kRgb) view_->setColorLayer(ColorLayer::kRgb);
-  setWindowTitle(subject ? "Palpate: choose grasps" : "Palpate: operator");
+  setWindowTitle(!subject                  ? "Palpate: operator"
+                 : annotation_->painting() ? "Palpate: paint"
+                                           : "Palpate: choose grasps");
 }
 
 void MainWindow::hideUnfinishedPicks() {
@@ -105,7 +110,7 @@ void MainWindow::hideUnfinishedPicks() {
   QCheckBox* box = layer_panel_->overlayBox(Overlay::kSubjectPicks);
   view_->setOverlayVisible(Overlay::kSubjectPicks, subject_mode_ || (!hide && box->isChecked()));
   box->setEnabled(box->isEnabled() && !hide);
-  if (!subject_mode_) subject_dock_->setVisible(!hide);
+  if (!subject_mode_) subject_dock_->setVisible(!hide && !annotation_->painting());
   events_->setVisible(!hide);
   events_hidden_->setVisible(hide);
 }

@@ -107,11 +107,15 @@ void writeMaps(const SessionStore& store, const std::string& path,
 }
 
 // The report's tables: pooled summaries, then agreement per object.
-void reportSummaries(std::ostringstream& md, const std::vector<SceneScores>& scores,
-                     std::uint64_t seed) {
+std::vector<ScoreSummary> summariesOf(const std::vector<SceneScores>& scores, std::uint64_t seed) {
   std::vector<ScoreRow> all;
   for (const SceneScores& s : scores) all.insert(all.end(), s.rows.begin(), s.rows.end());
-  const std::vector<ScoreSummary> summaries = summarizeScores(all, seed);
+  return summarizeScores(all, seed);
+}
+
+void reportSummaries(std::ostringstream& md, const std::vector<SceneScores>& scores,
+                     std::uint64_t seed) {
+  const std::vector<ScoreSummary> summaries = summariesOf(scores, seed);
   md << "| map | against | metric | n | mean | 95% interval |\n|---|---|---|---:|---:|---|\n";
   for (const char* map : {"annotators", "ceiling", "algorithm", "geometric", "random"}) {
     for (const ScoreSummary& s : summaries) {
@@ -194,6 +198,11 @@ AnnotationExportSummary exportAnnotations(const SessionStore& store, const std::
   return summary;
 }
 
+std::vector<ScoreSummary> annotationScoreSummaries(const SessionStore& store,
+                                                   const AnalysisOptions& options) {
+  return summariesOf(scoreAnnotations(store, options), store.definition().seed);
+}
+
 std::string annotationReportSection(const SessionStore& store, const AnalysisOptions& options) {
   if (!hasAnnotationTables(store)) return "";
   const std::vector<SceneScores> scores = scoreAnnotations(store, options);
@@ -219,8 +228,10 @@ std::string annotationReportSection(const SessionStore& store, const AnalysisOpt
         "(docs/method.md \"Saliency against annotators\"). Mean over the annotations (or "
         "scenes, for the consensus and agreement rows) with a bootstrap 95% interval.\n\n";
   reportSummaries(md, scores, store.definition().seed);
-  md << "\nA figure of the algorithm's map beside the consensus per object is not drawn yet; "
-        "saliency_map.csv and annotations.csv (palpate study export) hold both per point.\n";
+  md << "\nThe figure saliency_vs_annotators.png (under Plots, drawn when the GUI part is "
+        "built) shows the AUC-Judd, NSS and CC rows: each map's mean with its interval, chance "
+        "and the ceiling marked. saliency_map.csv and annotations.csv (palpate study export) "
+        "hold the algorithm's map and every annotation per point.\n";
   return md.str();
 }
 

@@ -213,7 +213,9 @@ std::optional<AnnotationScene> annotationScene(const SessionStore& store, int ob
                 sum + " vs " + scene.checksum +
                 "): the file was changed or damaged. Restore the store from a backup");
   }
-  scene.cloud = loadCloud(scene.file).cloud;
+  LoadedCloud loaded = loadCloud(scene.file);
+  scene.cloud = std::move(loaded.cloud);
+  scene.grid = std::move(loaded.grid);
   PALPATE_CHECK(scene.cloud->size() == scene.saliency.size(),
                 "annotation scene " << scene.id << ": cloud and map sizes differ");
   return scene;
@@ -289,12 +291,13 @@ AnnotationTrialRow annotationTrial(const SessionStore& store, std::int64_t trial
   return trialRow(s, store.definition().pilot);
 }
 
-void insertAnnotationScene(SessionStore& store, const AnnotationScene& scene, const Cloud& cloud) {
+void insertAnnotationScene(SessionStore& store, const AnnotationScene& scene, const Cloud& cloud,
+                           const CloudGrid& grid) {
   const std::string name = "annotation_object" + std::to_string(scene.object_index + 1) + "_trial" +
                            std::to_string(scene.trial_index + 1) + ".pcd";
   const fs::path file = fs::path(store.dir()) / "clouds" / name;
   const std::string tmp = file.string() + ".tmp.pcd";
-  saveCloud(tmp, cloud);
+  saveCloud(tmp, cloud, grid.size() == cloud.size() ? grid : CloudGrid{});
   // The file first (durably), then the row: a crash between leaves a file the redone step
   // overwrites with the same bytes.
   writeFileDurably(file.string(), readFile(tmp));

@@ -24,7 +24,9 @@ void createAnnotationTrials(SQLite::Database& db, const StudyDefinition& def);
 
 AnnotationTrialRow annotationTrial(const SessionStore& store, std::int64_t trial_id);
 // The scene's row with its capture (written durably first, checksummed) and maps.
-void insertAnnotationScene(SessionStore& store, const AnnotationScene& scene, const Cloud& cloud);
+// The capture with its depth grid (saveCloud), so the subject's view draws the surface.
+void insertAnnotationScene(SessionStore& store, const AnnotationScene& scene, const Cloud& cloud,
+                           const CloudGrid& grid);
 void markAnnotationStarted(SessionStore& store, std::int64_t trial_id, const std::string& kind,
                            const std::string& source);
 void insertAnnotationStroke(SessionStore& store, std::int64_t trial_id,

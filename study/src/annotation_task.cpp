@@ -48,7 +48,7 @@ void captureScene(SessionStore& store, TrialBackend& backend, const AnnotationTr
   scene.saliency.assign(map.saliency.begin(), map.saliency.end());
   scene.salient = map.salient;
   scene.geometric = curvatureMap(map.normals);
-  detail::insertAnnotationScene(store, scene, *c.cloud);
+  detail::insertAnnotationScene(store, scene, *c.cloud, c.grid);
 }
 
 AnnotationScene sceneOf(const SessionStore& store, const AnnotationTrialRow& t) {

@@ -12,9 +12,26 @@ namespace palpate::widgets {
 using study::AnnotationStroke;
 using study::StrokeKind;
 
+namespace {
+// Squared distance (px^2) from p to the segment [a, b].
+double segmentDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).squaredNorm();
+}
+}  // namespace
+
 std::vector<int> pointsUnderBrush(const Cloud& cloud, const ViewProjection& view,
                                   const DepthOccluder& occluder, const Eigen::Vector2d& centre,
                                   double radius_px) {
+  return pointsUnderStroke(cloud, view, occluder, centre, centre, radius_px);
+}
+
+std::vector<int> pointsUnderStroke(const Cloud& cloud, const ViewProjection& view,
+                                   const DepthOccluder& occluder, const Eigen::Vector2d& from,
+                                   const Eigen::Vector2d& to, double radius_px) {
   if (!(radius_px > 0.0)) throw Error("brush: the radius must be > 0 px");
   // The camera's position in the world, for the normals' facing test.
   const Eigen::Matrix4d eye_to_world = view.world_to_eye.inverse();
@@ -29,7 +46,7 @@ std::vector<int> pointsUnderBrush(const Cloud& cloud, const ViewProjection& view
     const Eigen::Vector3d w(p.x, p.y, p.z);
     Eigen::Vector2d px;
     double depth = 0;
-    if (!view.project(w, px, depth) || (px - centre).squaredNorm() > r2) continue;
+    if (!view.project(w, px, depth) || segmentDistance2(px, from, to) > r2) continue;
     const Eigen::Vector3d n(p.normal_x, p.normal_y, p.normal_z);
     if (n.allFinite()) {
       const Eigen::Vector3d to_eye = orthographic ? Eigen::Vector3d(-forward) : (eye - w);

@@ -103,6 +103,7 @@ StudyController::StudyController(std::unique_ptr<study::SessionStore> store,
                                  std::unique_ptr<study::TrialBackend> backend, QObject* parent)
     : QObject(parent), store_(std::move(store)), backend_(std::move(backend)) {
   qRegisterMetaType<TrialScene>();
+  qRegisterMetaType<AnnotationTrialScene>();
   qRegisterMetaType<study::ProbeResult>();
   PALPATE_CHECK(store_ && backend_, "StudyController needs a store and a backend");
   observer_ = std::make_unique<Observer>(*backend_, *this);

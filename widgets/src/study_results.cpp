@@ -10,6 +10,8 @@
 #include <QApplication>
 
 #include "palpate/core/error.h"
+#include "palpate/study/annotation_task.h"
+#include "palpate/widgets/annotation_plots.h"
 
 namespace palpate::widgets {
 namespace {
@@ -109,18 +111,32 @@ std::vector<std::string> writeStudyPlots(const study::SessionStore& store, const
   Fig7Data fig7 = results.fig7;
   fig7.reference_label = study::participantLabel(store, options);
   std::vector<std::string> files = writeFig7Plots(fig7, dir);
+  // The annotation task's figure (annotation_plots.h), when its trials have confirmed labels.
+  std::vector<std::string> annotation;
+  if (study::hasAnnotationTables(store)) {
+    const std::vector<ScoreSummary> s = study::annotationScoreSummaries(store, options);
+    if (!s.empty()) annotation = writeAnnotationPlots(s, dir);
+  }
   const std::filesystem::path md = std::filesystem::path(dir) / "report.md";
   if (std::filesystem::is_regular_file(md)) {
     std::ofstream out(md, std::ios::app);
+    auto images = [&out](const std::vector<std::string>& list) {
+      for (const auto& f : list) {
+        const std::string name = std::filesystem::path(f).filename().string();
+        if (std::filesystem::path(f).extension() == ".png")
+          out << "![" << name << "](" << name << ")\n";
+      }
+    };
     out << "\n## Plots (Fig. 7, condition " << condition << ")\n\n";
-    for (const auto& f : files) {
-      const std::string name = std::filesystem::path(f).filename().string();
-      if (std::filesystem::path(f).extension() == ".png")
-        out << "![" << name << "](" << name << ")\n";
+    images(files);
+    if (!annotation.empty()) {
+      out << "\n### Saliency against annotators\n\n";
+      images(annotation);
     }
     out << "\nAlso as PDF and SVG beside this file.\n";
     if (!out) throw Error("cannot append the plots to '" + md.string() + "'");
   }
+  files.insert(files.end(), annotation.begin(), annotation.end());
   return files;
 }
 

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "palpate/core/cloud_grid.h"
 #include "palpate/core/saliency_scores.h"
 #include "palpate/core/types.h"
 #include "palpate/study/analysis.h"
@@ -60,6 +61,7 @@ struct AnnotationScene {
   std::string checksum;           // FNV-1a 64 of its bytes
   std::string source;             // the backend's capture source
   CloudPtr cloud;                 // loaded and verified
+  CloudGrid grid;                 // its depth grid (the view draws the surface); may be empty
   std::vector<double> saliency;   // the algorithm's map per point (docs/method.md "Saliency map")
   PointLabels salient;            // its salient flag
   std::vector<double> geometric;  // the curvature baseline (saliency_scores.h curvatureMap)
@@ -163,6 +165,10 @@ struct AnnotationExportSummary {
 // included; subject_kind and pilot columns say which). Nothing written for a store without
 // annotation trials.
 AnnotationExportSummary exportAnnotations(const SessionStore& store, const std::string& dir);
+// The pooled means with bootstrap intervals of the report's table (per map, metric and whether
+// against the consensus), over scoreAnnotations(store, options); empty without confirmed trials.
+std::vector<ScoreSummary> annotationScoreSummaries(const SessionStore& store,
+                                                   const AnalysisOptions& options);
 // The report's "Saliency against annotators" section (markdown); "" without annotation trials.
 std::string annotationReportSection(const SessionStore& store, const AnalysisOptions& options);
 

@@ -23,6 +23,11 @@ namespace palpate::widgets {
 std::vector<int> pointsUnderBrush(const Cloud& cloud, const ViewProjection& view,
                                   const DepthOccluder& occluder, const Eigen::Vector2d& centre,
                                   double radius_px);
+// The same for a brush dragged from `from` to `to` (one mouse move): the points within
+// `radius_px` of the segment, so a fast drag leaves no gaps.
+std::vector<int> pointsUnderStroke(const Cloud& cloud, const ViewProjection& view,
+                                   const DepthOccluder& occluder, const Eigen::Vector2d& from,
+                                   const Eigen::Vector2d& to, double radius_px);
 
 // The painting: per-point labels, the stroke in progress, undo and redo. A stroke lists only the
 // points whose label it changed, so undoing it sets exactly those back.

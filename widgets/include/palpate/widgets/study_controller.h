@@ -11,6 +11,7 @@
 
 #include "palpate/core/saliency.h"
 #include "palpate/core/types.h"
+#include "palpate/study/annotation_task.h"
 #include "palpate/study/operator_workflow.h"
 #include "palpate/study/session_store.h"
 #include "palpate/study/subject_record.h"
@@ -40,6 +41,16 @@ struct TrialScene {
   int n_a = 0;
   std::vector<int> picks;  // the subject's committed picks (after a resume), in order
   study::SubjectHistory history;  // while picking: their undo / redo history, from the store
+};
+
+// What the 3D view shows of an annotation trial (study/annotation_task.h): its scene's points
+// (never the algorithm's map) and the strokes committed so far (a resumed trial).
+struct AnnotationTrialScene {
+  std::int64_t trial_id = 0;
+  study::AnnotationTrialRow trial;
+  CloudPtr cloud;
+  CloudGrid grid;
+  std::vector<study::AnnotationStroke> strokes;
 };
 
 class SubjectSelection;
@@ -112,9 +123,19 @@ class StudyController : public QObject {
   // a job owns it.
   bool recordSubjectModeChange(std::int64_t trial_id, bool left, int picks);
 
+  // The annotation task (study_controller_annotation.cpp). beginAnnotation is a worker job:
+  // begins (for a human) or resumes the trial, capturing its scene and computing the scene's maps
+  // when it is the first trial of its (object, trial), then emits annotationReady. The other two
+  // commit on the GUI thread now; false, with failed(), when the store refuses or a job owns it.
+  void beginAnnotation(std::int64_t trial_id);
+  bool commitAnnotationStroke(std::int64_t trial_id, const study::AnnotationStroke& stroke);
+  bool confirmAnnotation(std::int64_t trial_id, const PointLabels& labels);
+  std::vector<study::AnnotationTrialRow> annotationTrials() const;
+
  signals:
   void progress(double fraction, const QString& text);
   void sceneReady(const palpate::widgets::TrialScene& scene);
+  void annotationReady(const palpate::widgets::AnnotationTrialScene& scene);
   void probed(const palpate::study::ProbeResult& probe, int done, int total);
   void finished(qint64 trial_id, bool stopped);
   void failed(qint64 trial_id, const QString& message);
@@ -137,4 +158,5 @@ class StudyController : public QObject {
 }  // namespace palpate::widgets
 
 Q_DECLARE_METATYPE(palpate::widgets::TrialScene)
+Q_DECLARE_METATYPE(palpate::widgets::AnnotationTrialScene)
 Q_DECLARE_METATYPE(palpate::study::ProbeResult)
