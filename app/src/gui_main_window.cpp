@@ -281,6 +281,7 @@ void MainWindow::start() {
     try {
       annotation_->startFile(loadAnnotationInput(options_.cloud, options_.annotate_out),
                              options_.annotate_out);
+      events_dock_->setVisible(false);  // no study: nothing goes to a store
       statusBar()->showMessage(QString("%1: %2 points to paint")
                                    .arg(QString::fromStdString(options_.cloud))
                                    .arg(view_->cloud() ? view_->cloud()->size() : 0));

@@ -1,13 +1,26 @@
 // The annotation brush's feedback per mouse move (docs/method.md "Annotation task"): on a 20k-point
 // cloud, the points under the brush (projection, facing and depth test) and the label update, as
 // AnnotationBrush does on every move; and the occluder it tests against, rebuilt when the camera
-// moves. Drawing the recoloured points is the 3D view's cost, measured by bench_picking's frames.
-// Run: build/default/tests/bench/bench_annotation_brush
+// moves. BM_LiveBrushMove is the whole feedback in the live widget: one mouse move with the left
+// button held over a 20k-point object in a 1280 x 800 CloudView with the AnnotationTool (the
+// points under the brush's segment, the painted points' actor rebuilt, the brush circle moved and
+// the frame rendered), arg 0 a sphere drawn as splats, 1 an organized dome drawn as a surface.
+// Run: xvfb-run -a -s "-screen 0 1280x1024x24" build/default/tests/bench/bench_annotation_brush
+
+#include <chrono>
 
 #include <benchmark/benchmark.h>
+#include <QApplication>
+#include <QMouseEvent>
+#include <QTest>
 
 #include "../common/saliency_shapes.h"
 #include "palpate/widgets/annotation_brush.h"
+#include "palpate/widgets/annotation_tool.h"
+#include "palpate/widgets/cloud_view.h"
+#include "palpate/widgets/gl_support.h"
+#include "palpate/widgets/grasp_list_model.h"
+#include "palpate/widgets/offscreen_render.h"
 
 namespace {
 
@@ -58,6 +71,83 @@ void BM_BrushOccluder(benchmark::State& state) {
 }
 BENCHMARK(BM_BrushOccluder)->Arg(20000)->Unit(benchmark::kMillisecond);
 
+// An organized capture of a dome, rows x cols over 20 x 20 cm (drawn as triangles over its grid).
+CloudPtr organizedDome(int rows, int cols) {
+  auto cloud =
+      std::make_shared<Cloud>(static_cast<std::uint32_t>(cols), static_cast<std::uint32_t>(rows));
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      PointT& p = cloud->at(static_cast<std::size_t>(r) * cols + c);
+      p.x = static_cast<float>(0.2 * c / (cols - 1) - 0.1);
+      p.y = static_cast<float>(0.2 * r / (rows - 1) - 0.1);
+      p.z = static_cast<float>(0.08 * std::exp(-(p.x * p.x + p.y * p.y) / 0.004));
+      p.r = 190;
+      p.g = 120;
+      p.b = 70;
+      p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  return cloud;
+}
+
+void BM_LiveBrushMove(benchmark::State& state) {
+  std::string why;
+  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
+    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
+    return;
+  }
+  GraspListModel model;
+  CloudView view(&model);
+  view.resize(1280, 800);
+  view.show();
+  (void)QTest::qWaitForWindowExposed(&view);
+  const CloudPtr cloud = state.range(0) == 0
+                             ? std::make_shared<Cloud>(test::shapeSphere(0.06, 20000))
+                             : organizedDome(142, 142);
+  view.setCloud(cloud);
+  view.setStandardView(StandardView::kTop);
+  AnnotationTool tool(&view);
+  tool.begin();
+  tool.setRadius(25.0);
+  QWidget* w = view.renderWidget();
+  const QPointF centre(w->width() / 2.0, w->height() / 2.0);
+  QMouseEvent press(QEvent::MouseButtonPress, centre, Qt::LeftButton, Qt::LeftButton, {});
+  QApplication::sendEvent(w, &press);
+  double dx = 0;
+  for (auto _ : state) {
+    // A stroke back and forth across the object, 3 px per move; the frame is rendered in it.
+    dx = dx > 240 ? -240 : dx + 3;
+    QMouseEvent move(QEvent::MouseMove, centre + QPointF(dx, 0.3 * dx), Qt::NoButton,
+                     Qt::LeftButton, {});
+    QApplication::sendEvent(w, &move);
+  }
+  QMouseEvent release(QEvent::MouseButtonRelease, centre, Qt::LeftButton, Qt::NoButton, {});
+  QApplication::sendEvent(w, &release);
+  // The frame alone (what the move costs beyond the brush): the mean of 50 renders.
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 50; ++k) view.render();
+  state.counters["frame_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+      50.0;
+  state.counters["points"] = static_cast<double>(cloud->size());
+  state.counters["painted"] = static_cast<double>(tool.painted());
+  state.counters["triangles"] = static_cast<double>(view.scene()->surfaceTriangles());
+}
+BENCHMARK(BM_LiveBrushMove)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(200)
+    ->UseRealTime();
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  setVtkDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
