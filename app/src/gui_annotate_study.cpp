@@ -87,9 +87,9 @@ void AnnotationSession::refreshTrials() {
     emit message(e.what(), true);
     return;
   }
-  const qint64 selected =
-      list_->selectedItems().isEmpty() ? 0 : list_->selectedItems().front()->data(Qt::UserRole)
-                                                 .toLongLong();
+  const qint64 selected = list_->selectedItems().isEmpty()
+                              ? 0
+                              : list_->selectedItems().front()->data(Qt::UserRole).toLongLong();
   list_->setRowCount(static_cast<int>(rows.size()));
   int next = -1;
   for (int r = 0; r < static_cast<int>(rows.size()); ++r) {

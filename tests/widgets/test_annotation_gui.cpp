@@ -15,6 +15,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QTableWidget>
 #include <QTest>
 
 #include "gui_annotate.h"
@@ -75,8 +76,8 @@ double pathDistance(const Eigen::Vector2d& p, const std::vector<QPointF>& path) 
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
     const Eigen::Vector2d a(path[k].x(), path[k].y()), b(path[k + 1].x(), path[k + 1].y());
-    const double t = std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0,
-                                1.0);
+    const double t =
+        std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
     best = std::min(best, (p - (a + t * (b - a))).norm());
   }
   return best;
@@ -179,7 +180,8 @@ TEST(AnnotationGui, FileModePaintsARealCaptureAndConfirmWritesItsLabels) {
 
 TEST(AnnotationGui, FileModeRefusesAMissingOutAndAForeignLabelsFile) {
   TempDir dir;
-  const std::string cloud = std::string(PALPATE_RESOURCES) + "/samples/scenes/realsense/red_mug.pcd";
+  const std::string cloud =
+      std::string(PALPATE_RESOURCES) + "/samples/scenes/realsense/red_mug.pcd";
   EXPECT_THROW(loadAnnotationInput(cloud, ""), Error);
   EXPECT_THROW(loadAnnotationInput(dir / "missing.pcd", dir / "l.ply"), Error);
   const std::string foreign = dir / "foreign.ply";
@@ -296,6 +298,40 @@ TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaint
     EXPECT_EQ(rows[0].status, study::AnnotationStatus::kDone);
     EXPECT_EQ(rows[0].subject_kind, "human");
   }
+}
+
+// The practice trial: handed to the subject from the operator's dock, painted and confirmed, with
+// nothing in the store; the study's own trial is still pending.
+TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
+  PALPATE_REQUIRE_DISPLAY();
+  study::registerSimulationBackends();
+  TempDir dir;
+  GuiOptions o;
+  o.study = annotationStudy(dir);
+  o.store = dir / "store";
+  o.backend = "sim";
+  MainWindow w(o);
+  w.resize(1280, 800);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.start();
+  AnnotationSession& a = *w.annotation();
+  ASSERT_NE(a.operatorDock(), nullptr);
+  EXPECT_EQ(a.trialList()->rowCount(), 1);
+  a.practiceButton()->click();
+  QTest::qWait(50);
+  ASSERT_TRUE(w.subjectMode());
+  ASSERT_TRUE(a.painting());
+  EXPECT_TRUE(a.practice());
+  const QPointF c = centreOf(*w.view());
+  drag(*w.view(), {c + QPointF(-30, 0), c + QPointF(30, 0)});
+  EXPECT_GT(a.tool()->painted(), 0u);
+  confirmThroughPanel(*a.panel());
+  EXPECT_NE(a.panel()->noticeText().indexOf("Practice done"), -1);
+  const auto rows = study::annotationTrials(w.study()->store());
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].status, study::AnnotationStatus::kPending);
+  EXPECT_TRUE(study::annotationStrokes(w.study()->store(), rows[0].id).empty());
 }
 
 // The in-widget depth test: from the top, a brush swept over the whole sphere paints its upper

@@ -18,8 +18,8 @@ namespace {
 struct Panel {
   const char* metric;
   const char* label;
-  bool consensus;   // the rows against the consensus (CC) or against each annotator
-  double chance;    // a uniform random map's expected value
+  bool consensus;  // the rows against the consensus (CC) or against each annotator
+  double chance;   // a uniform random map's expected value
 };
 constexpr Panel kPanels[] = {{"auc_judd", "AUC-Judd", false, 0.5},
                              {"nss", "NSS", false, 0.0},

@@ -195,8 +195,8 @@ void AnnotationTool::redrawPainted() {
     // Each painted point a little towards the eye (a point spacing), so the surface drawn through
     // it does not cover its dot; sized to about 1.6 spacings as the spacing projects now.
     const CameraPose cam = view_->cameraPose();
-    const double spacing = view_->scene()->pointSpacing() > 0 ? view_->scene()->pointSpacing()
-                                                                : 0.002;
+    const double spacing =
+        view_->scene()->pointSpacing() > 0 ? view_->scene()->pointSpacing() : 0.002;
     const PointLabels& labels = brush_.labels();
     for (std::size_t i = 0; i < labels.size(); ++i) {
       if (!labels[i]) continue;
