@@ -159,6 +159,11 @@ TEST(AnnotationGui, FileModePaintsARealCaptureAndConfirmWritesItsLabels) {
   EXPECT_EQ(count(tool.labels()), 0u);
   a.panel()->redoButton()->click();
   EXPECT_EQ(tool.labels(), after);
+  // So do Ctrl+Z and Ctrl+Shift+Z (the grasp task's hidden panel takes neither).
+  QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+  EXPECT_EQ(count(tool.labels()), 0u);
+  QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  EXPECT_EQ(tool.labels(), after);
   // The right button turns the view and paints nothing.
   const widgets::CameraPose before = view.cameraPose();
   drag(view, {c, c + QPointF(80, 30)}, Qt::RightButton);
@@ -251,6 +256,11 @@ TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaint
     const QPointF c = centreOf(view);
     const std::int64_t trial = a.currentTrial();
     study::SessionStore& store = w.study()->store();
+    // The scene keeps the simulated camera's depth grid: the subject sees its surface.
+    const auto scene = study::annotationScene(store, 0, 0);
+    ASSERT_TRUE(scene.has_value());
+    EXPECT_EQ(scene->grid.size(), scene->cloud->size());
+    EXPECT_TRUE(view.scene()->drawnAsGridSurface());
     drag(view, {c + QPointF(-40, 0), c + QPointF(40, 0)});
     ASSERT_GT(tool.painted(), 0u);
     // The stroke is in the store as soon as the button is released.

@@ -71,8 +71,22 @@ TEST(AnnotationPlots, TheReportGetsTheSaliencyAgainstAnnotatorsFigure) {
   }
   const QImage png(QString::fromStdString(out + "/saliency_vs_annotators.png"));
   ASSERT_FALSE(png.isNull());
-  EXPECT_EQ(png.width(), 960);
-  EXPECT_GT(palpate::testing::distinctColours(png), 10u);  // points, bars, lines, text
+  EXPECT_EQ(png.width(), 1020);
+  // The algorithm's blue mark and the ceiling's green dashed line are drawn.
+  auto pixelsNear = [&png](QColor c) {
+    int n = 0;
+    for (int y = 0; y < png.height(); ++y) {
+      for (int x = 0; x < png.width(); ++x) {
+        const QColor p = png.pixelColor(x, y);
+        n += std::abs(p.red() - c.red()) + std::abs(p.green() - c.green()) +
+                 std::abs(p.blue() - c.blue()) <
+             30;
+      }
+    }
+    return n;
+  };
+  EXPECT_GT(pixelsNear(QColor(40, 90, 230)), 30);
+  EXPECT_GT(pixelsNear(QColor(40, 140, 50)), 30);
   const std::string md = readAll(out + "/report.md");
   EXPECT_NE(md.find("### Saliency against annotators"), std::string::npos);
   EXPECT_NE(md.find("![saliency_vs_annotators.png](saliency_vs_annotators.png)"),

@@ -135,7 +135,7 @@ TEST(MainWindow, FitsA1280x800ScreenWithResultsAndTheInspectorOpen) {
       << rows.join("; ").toStdString();
   // Every dock of the operator's closes (and reopens from the View menu).
   for (QDockWidget* d : w.findChildren<QDockWidget*>()) {
-    if (d->objectName() == "Your task") continue;
+    if (d->objectName().startsWith("Your task")) continue;  // the subject's (grasps, paint)
     EXPECT_TRUE(d->features() & QDockWidget::DockWidgetClosable) << d->objectName().toStdString();
   }
   w.comparisonDock()->toggleViewAction()->trigger();

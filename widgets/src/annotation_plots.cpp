@@ -87,6 +87,7 @@ void drawPanel(QCustomPlot* plot, QCPAxisRect* rect, const Panel& p,
     widen(s->interval.lower), widen(s->interval.upper), widen(s->mean);
   }
   x->setTicker(ticker);
+  x->setTickLabelFont(QFont("sans", 8));
   x->setRange(0.4, 3.6);
   const double pad = std::max(0.05, 0.1 * (hi - lo));
   y->setRange(lo - pad, hi + pad);
@@ -123,13 +124,13 @@ std::vector<std::string> writeAnnotationPlots(const std::vector<ScoreSummary>& s
     throw Error("plots: the folder '" + dir + "' does not exist; create it first");
   }
   QCustomPlot plot;
-  plot.resize(960, 400);
+  plot.resize(1020, 400);
   plotSaliencyScores(&plot, summaries);
   std::vector<std::string> written;
   for (const char* ext : {"png", "pdf", "svg"}) {
     const std::string path =
         (std::filesystem::path(dir) / (std::string("saliency_vs_annotators.") + ext)).string();
-    exportPlot(&plot, QString::fromStdString(path), 960, 400);
+    exportPlot(&plot, QString::fromStdString(path), 1020, 400);
     written.push_back(path);
   }
   return written;
