@@ -71,25 +71,6 @@ void BM_BrushOccluder(benchmark::State& state) {
 }
 BENCHMARK(BM_BrushOccluder)->Arg(20000)->Unit(benchmark::kMillisecond);
 
-// An organized capture of a dome, rows x cols over 20 x 20 cm (drawn as triangles over its grid).
-CloudPtr organizedDome(int rows, int cols) {
-  auto cloud =
-      std::make_shared<Cloud>(static_cast<std::uint32_t>(cols), static_cast<std::uint32_t>(rows));
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      PointT& p = cloud->at(static_cast<std::size_t>(r) * cols + c);
-      p.x = static_cast<float>(0.2 * c / (cols - 1) - 0.1);
-      p.y = static_cast<float>(0.2 * r / (rows - 1) - 0.1);
-      p.z = static_cast<float>(0.08 * std::exp(-(p.x * p.x + p.y * p.y) / 0.004));
-      p.r = 190;
-      p.g = 120;
-      p.b = 70;
-      p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
-    }
-  }
-  return cloud;
-}
-
 void BM_LiveBrushMove(benchmark::State& state) {
   std::string why;
   if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
@@ -103,7 +84,7 @@ void BM_LiveBrushMove(benchmark::State& state) {
   (void)QTest::qWaitForWindowExposed(&view);
   const CloudPtr cloud = state.range(0) == 0
                              ? std::make_shared<Cloud>(test::shapeSphere(0.06, 20000))
-                             : organizedDome(142, 142);
+                             : test::organizedDome(142, 142);
   view.setCloud(cloud);
   view.setStandardView(StandardView::kTop);
   AnnotationTool tool(&view);

@@ -28,6 +28,7 @@
 #include <QMouseEvent>
 #include <QTest>
 
+#include "../common/saliency_shapes.h"
 #include "palpate/widgets/cloud_view.h"
 #include "palpate/widgets/demo_pool.h"
 #include "palpate/widgets/gl_support.h"
@@ -55,26 +56,6 @@ CloudPtr sphere(std::size_t n) {
     p.normal_z = (p.z - 0.05f) / 0.05f;
     p.r = p.g = p.b = 180;
     cloud->push_back(p);
-  }
-  return cloud;
-}
-
-// An organized capture of a dome (rows x cols samples over 20 x 20 cm, up to 8 cm high), as a
-// depth camera above it sees it: the view draws it as triangles over its grid.
-CloudPtr organizedDome(int rows, int cols) {
-  auto cloud =
-      std::make_shared<Cloud>(static_cast<std::uint32_t>(cols), static_cast<std::uint32_t>(rows));
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      PointT& p = cloud->at(static_cast<std::size_t>(r) * cols + c);
-      p.x = static_cast<float>(0.2 * c / (cols - 1) - 0.1);
-      p.y = static_cast<float>(0.2 * r / (rows - 1) - 0.1);
-      p.z = static_cast<float>(0.08 * std::exp(-(p.x * p.x + p.y * p.y) / 0.004));
-      p.r = 190;
-      p.g = static_cast<std::uint8_t>(60 + (r * 7 + c * 3) % 120);
-      p.b = 70;
-      p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
-    }
   }
   return cloud;
 }
@@ -255,7 +236,7 @@ void BM_SubjectDrag(benchmark::State& state) {
   view.resize(1280, 800);
   view.show();
   (void)QTest::qWaitForWindowExposed(&view);
-  const CloudPtr cloud = state.range(0) == 0 ? sphere(20000) : organizedDome(142, 142);
+  const CloudPtr cloud = state.range(0) == 0 ? sphere(20000) : test::organizedDome(142, 142);
   view.setCloud(cloud);
   model.setGrasps(syntheticGlyphPool(*cloud, 500, 1).grasps);
   for (int r = 0; r < 20; ++r) model.setSubjectPicked(r, true);

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -137,6 +139,26 @@ inline Cloud transformed(const Cloud& in, const Pose& pose) {
     p.getNormalVector3fMap() = (r * p.getNormalVector3fMap().cast<double>()).cast<float>();
   }
   return out;
+}
+
+// An organized capture of a dome (rows x cols samples over 20 x 20 cm, up to 8 cm high), as a
+// depth camera above it sees it: the 3D view draws it as triangles over its grid. No normals.
+inline CloudPtr organizedDome(int rows, int cols) {
+  auto cloud =
+      std::make_shared<Cloud>(static_cast<std::uint32_t>(cols), static_cast<std::uint32_t>(rows));
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      PointT& p = cloud->at(static_cast<std::size_t>(r) * cols + c);
+      p.x = static_cast<float>(0.2 * c / (cols - 1) - 0.1);
+      p.y = static_cast<float>(0.2 * r / (rows - 1) - 0.1);
+      p.z = static_cast<float>(0.08 * std::exp(-(p.x * p.x + p.y * p.y) / 0.004));
+      p.r = 190;
+      p.g = static_cast<std::uint8_t>(60 + (r * 7 + c * 3) % 120);
+      p.b = 70;
+      p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  return cloud;
 }
 
 }  // namespace palpate::test

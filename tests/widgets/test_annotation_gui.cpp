@@ -217,6 +217,16 @@ std::string annotationStudy(const TempDir& dir) {
   return yaml;
 }
 
+// The study window's options over annotationStudy's store, on the simulated depth camera.
+GuiOptions annotationOptions(const TempDir& dir) {
+  study::registerSimulationBackends();
+  GuiOptions o;
+  o.study = annotationStudy(dir);
+  o.store = dir / "store";
+  o.backend = "sim";
+  return o;
+}
+
 // Opens the study window in subject mode and waits until the first annotation trial is painted.
 void openAnnotationWindow(MainWindow& w) {
   w.resize(1280, 800);
@@ -231,12 +241,8 @@ void openAnnotationWindow(MainWindow& w) {
 
 TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaintingExactly) {
   PALPATE_REQUIRE_DISPLAY();
-  study::registerSimulationBackends();
   TempDir dir;
-  GuiOptions o;
-  o.study = annotationStudy(dir);
-  o.store = dir / "store";
-  o.backend = "sim";  // the simulated depth camera's capture
+  GuiOptions o = annotationOptions(dir);
   o.auto_run = true;
   o.mode = "subject";
   PointLabels painted;
@@ -314,13 +320,8 @@ TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaint
 // nothing in the store; the study's own trial is still pending.
 TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   PALPATE_REQUIRE_DISPLAY();
-  study::registerSimulationBackends();
   TempDir dir;
-  GuiOptions o;
-  o.study = annotationStudy(dir);
-  o.store = dir / "store";
-  o.backend = "sim";
-  MainWindow w(o);
+  MainWindow w(annotationOptions(dir));
   w.resize(1280, 800);
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));

@@ -12,17 +12,6 @@ namespace palpate::widgets {
 using study::AnnotationStroke;
 using study::StrokeKind;
 
-namespace {
-// Squared distance (px^2) from p to the segment [a, b].
-double segmentDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).squaredNorm();
-}
-}  // namespace
-
 std::vector<int> pointsUnderBrush(const Cloud& cloud, const ViewProjection& view,
                                   const DepthOccluder& occluder, const Eigen::Vector2d& centre,
                                   double radius_px) {
@@ -38,7 +27,6 @@ std::vector<int> pointsUnderStroke(const Cloud& cloud, const ViewProjection& vie
   const Eigen::Vector3d eye = eye_to_world.block<3, 1>(0, 3);
   const Eigen::Vector3d forward = -eye_to_world.block<3, 1>(0, 2).normalized();
   const bool orthographic = std::abs(view.world_to_ndc(3, 2)) < 1e-12;
-  const double r2 = radius_px * radius_px;
   std::vector<int> out;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const PointT& p = cloud[i];
@@ -46,7 +34,7 @@ std::vector<int> pointsUnderStroke(const Cloud& cloud, const ViewProjection& vie
     const Eigen::Vector3d w(p.x, p.y, p.z);
     Eigen::Vector2d px;
     double depth = 0;
-    if (!view.project(w, px, depth) || segmentDistance2(px, from, to) > r2) continue;
+    if (!view.project(w, px, depth) || segmentDistance(px, from, to) > radius_px) continue;
     const Eigen::Vector3d n(p.normal_x, p.normal_y, p.normal_z);
     if (n.allFinite()) {
       const Eigen::Vector3d to_eye = orthographic ? Eigen::Vector3d(-forward) : (eye - w);

@@ -3,6 +3,7 @@
 #include "palpate/widgets/annotation_panel.h"
 
 #include <cmath>
+#include <string>
 
 #include <QButtonGroup>
 #include <QGridLayout>
@@ -97,8 +98,16 @@ void AnnotationPanel::buildButtons() {
   paint_->setChecked(true);
   undo_ = new QPushButton("Undo", this);
   redo_ = new QPushButton("Redo", this);
-  undo_->setShortcut(QKeySequence::Undo);
-  redo_->setShortcut(QKeySequence::Redo);
+  // Ctrl+Z undoes; Ctrl+Shift+Z and Ctrl+Y redo, whatever the platform's key scheme (a
+  // QKeySequence::Redo button would take only its first binding).
+  for (const char* keys : {"Ctrl+Z", "Ctrl+Shift+Z", "Ctrl+Y"}) {
+    auto* shortcut = new QShortcut(QKeySequence(keys), this);
+    const bool undo = std::string(keys) == "Ctrl+Z";
+    connect(shortcut, &QShortcut::activated, tool_, [this, undo] {
+      QPushButton* b = undo ? undo_ : redo_;
+      if (b->isEnabled()) b->click();
+    });
+  }
   reset_view_ = new QPushButton("Reset view", this);
   reset_view_->setObjectName("annotationResetView");
   reset_view_->setToolTip("Frame the whole object again");

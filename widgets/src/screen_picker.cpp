@@ -152,8 +152,6 @@ double DepthOccluder::coverage() const {
 
 // --- ScreenPicker -----------------------------------------------------------------------------
 
-namespace {
-
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                        const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
@@ -161,6 +159,8 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
+
+namespace {
 
 // Samples of the stem (8 mm; at the subject view's scale, ~3-5 px per mm, one every few px).
 constexpr int kStemSamples = 6;

@@ -13,7 +13,8 @@ class AnnotationTool;
 
 // What the annotating subject sees beside the 3D view (docs/subject_view.md "Painting"): the
 // instruction, how many points are painted, the brush size (slider; [ and ] step it), Paint /
-// Erase, Undo / Redo (Ctrl+Z, Ctrl+Shift+Z), Reset view, and Confirm, which opens a review
+// Erase, Undo / Redo (Ctrl+Z; Ctrl+Shift+Z or Ctrl+Y), Reset view, and Confirm, which opens a
+// review
 // ("You painted 812 points": Confirm / Back) before confirmed() is emitted. Nothing of the
 // algorithm. The buttons call the AnnotationTool; the panel holds no logic. Its width and text
 // heights are fixed, so the 3D view beside it keeps its size.

@@ -51,6 +51,10 @@ GlyphShape gripperGlyph(const Grasp& grasp, const GripperOutline& outline = {});
 void snapContacts(GlyphShape& glyph, const Grasp& grasp, const Cloud& cloud,
                   const std::vector<int>& near, const GripperOutline& outline = {});
 
+// Distance from p to the segment [a, b] (a point when a == b), in the units of the arguments.
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b);
+
 // World -> widget pixels for one view: the camera's composite projection (world -> normalized
 // device coordinates, as vtkCamera::GetCompositeProjectionTransformMatrix), the view transform
 // (world -> eye, for depths in metres) and the widget size in logical pixels. Widget pixels have
