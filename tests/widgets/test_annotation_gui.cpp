@@ -5,6 +5,7 @@
 // with its undo and redo, and Confirm stores the labels; painting the front of a sphere labels no
 // point of its back. Needs an X display (Xvfb).
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -18,6 +19,7 @@
 #include <QTableWidget>
 #include <QTest>
 
+#include "../study/process_util.h"
 #include "gui_annotate.h"
 #include "gui_main_window.h"
 #include "palpate/core/annotation_files.h"
@@ -199,9 +201,9 @@ TEST(AnnotationGui, FileModeRefusesAMissingOutAndAForeignLabelsFile) {
   }
 }
 
-std::string annotationStudy(const TempDir& dir) {
+std::string annotationStudy(const std::string& dir) {
   const std::string ycb = std::string(PALPATE_RESOURCES) + "/samples/objects/ycb/";
-  const std::string yaml = dir / "study.yaml";
+  const std::string yaml = dir + "/study.yaml";
   std::ofstream(yaml) << "palpate_study: 1\n"
                          "title: GUI annotation study\n"
                          "seed: 5\n"
@@ -218,11 +220,11 @@ std::string annotationStudy(const TempDir& dir) {
 }
 
 // The study window's options over annotationStudy's store, on the simulated depth camera.
-GuiOptions annotationOptions(const TempDir& dir) {
+GuiOptions annotationOptions(const std::string& dir) {
   study::registerSimulationBackends();
   GuiOptions o;
   o.study = annotationStudy(dir);
-  o.store = dir / "store";
+  o.store = dir + "/store";
   o.backend = "sim";
   return o;
 }
@@ -242,7 +244,7 @@ void openAnnotationWindow(MainWindow& w) {
 TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaintingExactly) {
   PALPATE_REQUIRE_DISPLAY();
   TempDir dir;
-  GuiOptions o = annotationOptions(dir);
+  GuiOptions o = annotationOptions(dir.path());
   o.auto_run = true;
   o.mode = "subject";
   PointLabels painted;
@@ -316,12 +318,62 @@ TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaint
   }
 }
 
+// A kill with SIGKILL between strokes: this test runs itself as a child (PALPATE_KILL_DRILL set)
+// that paints two strokes in the study's trial, writes the labels they left and kills itself, no
+// Confirm, no clean shutdown; the parent then opens the store and finds exactly that painting.
+TEST(AnnotationGui, AStudyKilledWithSigkillBetweenStrokesResumesItsPaintingExactly) {
+  PALPATE_REQUIRE_DISPLAY();
+  if (const char* child = std::getenv("PALPATE_KILL_DRILL")) {
+    GuiOptions o = annotationOptions(child);
+    o.auto_run = true;
+    o.mode = "subject";
+    MainWindow w(o);
+    openAnnotationWindow(w);
+    const QPointF c = centreOf(*w.view());
+    drag(*w.view(), {c + QPointF(-40, 5), c + QPointF(40, 5)});
+    drag(*w.view(), {c + QPointF(5, -40), c + QPointF(5, 40)});
+    const PointLabels& l = w.annotation()->tool()->labels();
+    std::ofstream(std::string(child) + "/labels.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(l.data()), static_cast<std::streamsize>(l.size()));
+    raise(SIGKILL);
+  }
+  TempDir dir;
+  annotationStudy(dir.path());  // the study file the child opens
+  setenv("PALPATE_KILL_DRILL", dir.path().c_str(), 1);
+  char self[4096] = {};
+  ASSERT_GT(readlink("/proc/self/exe", self, sizeof(self) - 1), 0);
+  const pid_t pid = palpate::study::testing::spawnProgram(
+      self,
+      {"--gtest_filter=AnnotationGui."
+       "AStudyKilledWithSigkillBetweenStrokesResumesItsPaintingExactly"},
+      dir / "child.log");
+  unsetenv("PALPATE_KILL_DRILL");
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+      << "the child did not die by SIGKILL; its output is in " << (dir / "child.log");
+  std::ifstream in(dir / "labels.bin", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const PointLabels painted(bytes.begin(), bytes.end());
+  ASSERT_GT(count(painted), 0u);
+  GuiOptions o = annotationOptions(dir.path());
+  o.auto_run = true;
+  o.mode = "subject";
+  MainWindow w(o);
+  openAnnotationWindow(w);
+  ASSERT_TRUE(w.annotation()->painting());
+  EXPECT_EQ(w.annotation()->tool()->labels(), painted);
+  EXPECT_EQ(study::annotationStrokes(w.study()->store(), w.annotation()->currentTrial()).size(),
+            2u);
+}
+
 // The practice trial: handed to the subject from the operator's dock, painted and confirmed, with
 // nothing in the store; the study's own trial is still pending.
 TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   PALPATE_REQUIRE_DISPLAY();
   TempDir dir;
-  MainWindow w(annotationOptions(dir));
+  MainWindow w(annotationOptions(dir.path()));
   w.resize(1280, 800);
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
