@@ -8,6 +8,7 @@
 #include <QDockWidget>
 #include <QMainWindow>
 #include <QScrollArea>
+#include <QTimer>
 
 #include "palpate/core/annotation_files.h"
 #include "palpate/core/cloud_io.h"
@@ -138,8 +139,12 @@ void AnnotationSession::end() {
 }
 
 void AnnotationSession::applyMode(bool subject) {
-  if (operator_dock_ && subject) operator_dock_->setVisible(false);
-  panel_dock_->setVisible(painting_);
+  panel_dock_->setVisible(painting_);  // the operator's dock is one of the window's
+  // Back from the subject's painting: the operator's annotation trials on top (once the window
+  // has put its docks back).
+  if (!subject && painting_ && operator_dock_) {
+    QTimer::singleShot(0, operator_dock_, &QWidget::raise);
+  }
   if (painting_) panel_dock_->raise();
   // A study's trial is painted by the subject only: the operator's view of it is locked.
   if (painting_ && study_ && trial_ != 0) tool_->setLocked(!subject || panel_->finished());

@@ -35,6 +35,7 @@ void AnnotationSession::attachStudy(widgets::StudyController* study) {
   if (!study::hasAnnotationTables(study_->store())) return;
   operator_dock_ =
       app::operatorDock(window_, "Annotation", buildOperatorPanel(), Qt::LeftDockWidgetArea);
+  operator_dock_->setVisible(true);  // added to a window already shown: open it explicitly
   connect(study_, &widgets::StudyController::annotationReady, this, &AnnotationSession::showScene);
   connect(study_, &widgets::StudyController::finished, this, [this] { refreshTrials(); });
   connect(study_, &widgets::StudyController::failed, this, [this](qint64, const QString& m) {
@@ -42,7 +43,6 @@ void AnnotationSession::attachStudy(widgets::StudyController* study) {
     refreshTrials();
   });
   refreshTrials();
-  QTimer::singleShot(0, operator_dock_, &QWidget::raise);  // an annotation study starts here
 }
 
 QWidget* AnnotationSession::buildOperatorPanel() {

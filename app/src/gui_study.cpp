@@ -109,6 +109,12 @@ void MainWindow::openStudy() {
       }
     }
     annotation_->attachStudy(study_);  // its dock when the study has annotation trials
+    if (QDockWidget* a = annotation_->operatorDock()) {
+      tabifyDockWidget(operator_dock_, a);
+      if (view_menu_) view_menu_->addAction(a->toggleViewAction());
+      // An annotation-only study starts on its annotation trials.
+      if (study_->trials().empty()) QTimer::singleShot(0, a, &QWidget::raise);
+    }
     if (start || last_done) operator_panel_->selectTrial(start ? start : last_done);
     refreshResults();
     if (options_.auto_run && !start && annotation_->operatorDock()) {

@@ -40,6 +40,7 @@ bool MainWindow::selectionRunning() const {
 std::vector<QDockWidget*> MainWindow::operatorDocks() const {
   std::vector<QDockWidget*> out = {layer_dock_, events_dock_, comparison_dock_, inspector_dock_};
   if (operator_dock_) out.push_back(operator_dock_);
+  if (annotation_ && annotation_->operatorDock()) out.push_back(annotation_->operatorDock());
   return out;
 }
 

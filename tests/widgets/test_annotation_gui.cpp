@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <QAction>
 #include <QApplication>
 #include <QDockWidget>
 #include <QMouseEvent>
@@ -380,6 +381,7 @@ TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   w.start();
   AnnotationSession& a = *w.annotation();
   ASSERT_NE(a.operatorDock(), nullptr);
+  EXPECT_TRUE(a.operatorDock()->toggleViewAction()->isChecked());  // open for the operator
   EXPECT_EQ(a.trialList()->rowCount(), 1);
   a.practiceButton()->click();
   QTest::qWait(50);
@@ -395,6 +397,10 @@ TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].status, study::AnnotationStatus::kPending);
   EXPECT_TRUE(study::annotationStrokes(w.study()->store(), rows[0].id).empty());
+  // The operator takes the view back: their Annotation dock is back as it was.
+  EXPECT_FALSE(a.operatorDock()->isVisible());
+  ASSERT_TRUE(w.setSubjectMode(false));
+  EXPECT_TRUE(QTest::qWaitFor([&] { return a.operatorDock()->isVisible(); }, 2000));
 }
 
 // The in-widget depth test: from the top, a brush swept over the whole sphere paints its upper
