@@ -259,6 +259,11 @@ TEST(AnnotationGui, StudyStrokesAreStoredAsTheyEndAndAKilledTrialResumesItsPaint
     ASSERT_NE(a.currentTrial(), 0);
     EXPECT_TRUE(a.panelDock()->isVisible());
     EXPECT_FALSE(a.operatorDock()->isVisible());  // nothing of the operator's
+    // Usable at 1280 x 800: the window keeps its size and Confirm is on it.
+    EXPECT_EQ(w.size(), QSize(1280, 800));
+    const QPushButton* confirm = a.panel()->confirmButton();
+    EXPECT_TRUE(confirm->isVisible());
+    EXPECT_TRUE(w.rect().contains(QRect(confirm->mapTo(&w, QPoint(0, 0)), confirm->size())));
     widgets::CloudView& view = *w.view();
     AnnotationTool& tool = *a.tool();
     EXPECT_EQ(w.view()->cloud()->size(), tool.labels().size());
