@@ -198,6 +198,26 @@ AnnotationExportSummary exportAnnotations(const SessionStore& store, const std::
   return summary;
 }
 
+std::vector<SceneConsensus> annotationConsensus(const SessionStore& store,
+                                                const AnalysisOptions& options) {
+  std::vector<SceneConsensus> out;
+  if (!hasAnnotationTables(store)) return out;
+  for (const auto& [key, trials] : trialsByScene(store, options)) {
+    const AnnotationScene scene = *annotationScene(store, key.first, key.second);
+    std::vector<PointLabels> labels;
+    for (const AnnotationTrialRow& t : trials) labels.push_back(*annotationLabels(store, t.id));
+    SceneConsensus c;
+    c.object = trials.front().object;
+    c.trial_index = key.second;
+    c.annotators = labels.size();
+    c.cloud = scene.cloud;
+    c.saliency = scene.saliency;
+    c.consensus = consensusMap(labels);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 std::vector<ScoreSummary> annotationScoreSummaries(const SessionStore& store,
                                                    const AnalysisOptions& options) {
   return summariesOf(scoreAnnotations(store, options), store.definition().seed);
@@ -230,7 +250,9 @@ std::string annotationReportSection(const SessionStore& store, const AnalysisOpt
   reportSummaries(md, scores, store.definition().seed);
   md << "\nThe figure saliency_vs_annotators.png (under Plots, drawn when the GUI part is "
         "built) shows the AUC-Judd, NSS and CC rows: each map's mean with its interval, chance "
-        "and the ceiling marked. saliency_map.csv and annotations.csv (palpate study export) "
+        "and the ceiling marked; saliency_vs_consensus_OBJECT.png shows the algorithm's map "
+        "beside the annotators' consensus for each object. saliency_map.csv and annotations.csv "
+        "(palpate study export) "
         "hold the algorithm's map and every annotation per point.\n";
   return md.str();
 }

@@ -91,6 +91,15 @@ TEST(AnnotationPlots, TheReportGetsTheSaliencyAgainstAnnotatorsFigure) {
   EXPECT_NE(md.find("### Saliency against annotators"), std::string::npos);
   EXPECT_NE(md.find("![saliency_vs_annotators.png](saliency_vs_annotators.png)"),
             std::string::npos);
+  // And the algorithm's map beside the consensus for the object.
+  const std::string mug = out + "/saliency_vs_consensus_mug.png";
+  EXPECT_NE(std::find(files.begin(), files.end(), mug), files.end());
+  const QImage beside(QString::fromStdString(mug));
+  ASSERT_FALSE(beside.isNull());
+  EXPECT_EQ(beside.width(), 900);
+  EXPECT_GT(palpate::testing::distinctColours(beside), 20u);  // two heat maps
+  EXPECT_NE(md.find("![saliency_vs_consensus_mug.png](saliency_vs_consensus_mug.png)"),
+            std::string::npos);
   // The figure shows the rows of the table: the summaries it draws are there.
   const auto summaries = study::annotationScoreSummaries(store, scripted);
   bool has_algorithm_auc = false;

@@ -7,9 +7,13 @@
 #include <filesystem>
 
 #include <qcustomplot.h>
+#include <Eigen/Eigenvalues>
+#include <QImage>
+#include <QPainter>
 
 #include "palpate/core/error.h"
 #include "palpate/widgets/comparison_plots.h"
+#include "palpate/widgets/palette.h"
 
 namespace palpate::widgets {
 
@@ -94,7 +98,87 @@ void drawPanel(QCustomPlot* plot, QCPAxisRect* rect, const Panel& p,
   y->setLabel(p.label);
 }
 
+// One panel: the points projected on the plane of their two largest spreads, farthest first.
+void drawMap(QPainter& p, const QRect& box, const Cloud& cloud, const std::vector<double>& value,
+             const QString& title) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<double> vals;
+  for (std::size_t i = 0; i < cloud.size() && i < value.size(); ++i) {
+    const Eigen::Vector3d w(cloud[i].x, cloud[i].y, cloud[i].z);
+    if (!w.allFinite()) continue;
+    pts.push_back(w);
+    vals.push_back(value[i]);
+    mean += w;
+  }
+  p.drawText(box.adjusted(0, 0, 0, -box.height() + 20), Qt::AlignHCenter, title);
+  if (pts.size() < 3) return;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& w : pts) cov += (w - mean) * (w - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+  const Eigen::Vector3d u = eig.eigenvectors().col(2), v = eig.eigenvectors().col(1),
+                        depth = eig.eigenvectors().col(0);
+  double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
+  for (const Eigen::Vector3d& w : pts) {
+    umin = std::min(umin, (w - mean).dot(u)), umax = std::max(umax, (w - mean).dot(u));
+    vmin = std::min(vmin, (w - mean).dot(v)), vmax = std::max(vmax, (w - mean).dot(v));
+  }
+  const QRect area = box.adjusted(10, 28, -10, -10);
+  const double scale = std::min(area.width() / std::max(1e-9, umax - umin),
+                                area.height() / std::max(1e-9, vmax - vmin));
+  std::vector<std::size_t> order(pts.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return (pts[a] - mean).dot(depth) < (pts[b] - mean).dot(depth);
+  });
+  p.setPen(Qt::NoPen);
+  for (std::size_t k : order) {
+    const Eigen::Vector3d d = pts[k] - mean;
+    const Rgb8 c = heatColour(vals[k]);
+    p.setBrush(QColor(c[0], c[1], c[2]));
+    const double x = area.center().x() + (d.dot(u) - 0.5 * (umin + umax)) * scale;
+    const double y = area.center().y() - (d.dot(v) - 0.5 * (vmin + vmax)) * scale;
+    p.drawEllipse(QPointF(x, y), 2.5, 2.5);
+  }
+  p.setPen(Qt::black);
+}
+
 }  // namespace
+
+std::vector<std::string> writeConsensusFigures(const std::vector<study::SceneConsensus>& scenes,
+                                               const std::string& dir) {
+  std::vector<std::string> written;
+  std::vector<std::string> done;  // objects drawn (their first scene)
+  for (const study::SceneConsensus& s : scenes) {
+    if (!s.cloud || std::find(done.begin(), done.end(), s.object) != done.end()) continue;
+    done.push_back(s.object);
+    QImage image(900, 460, QImage::Format_RGB32);
+    image.fill(Qt::white);
+    QPainter p(&image);
+    p.setFont(QFont("sans", 10));
+    drawMap(p, QRect(0, 0, 450, 430), *s.cloud, s.saliency,
+            QString("%1, trial %2: the algorithm's saliency")
+                .arg(QString::fromStdString(s.object))
+                .arg(s.trial_index + 1));
+    drawMap(p, QRect(450, 0, 450, 430), *s.cloud, s.consensus,
+            QString("consensus of %1 annotator(s)").arg(s.annotators));
+    p.drawText(QRect(0, 430, 900, 30), Qt::AlignHCenter,
+               "heat map 0 (dark blue) to 1 (red); points seen along their axis of least spread");
+    p.end();
+    std::string name = s.object;
+    for (char& ch : name) {
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    }
+    const std::string path =
+        (std::filesystem::path(dir) / ("saliency_vs_consensus_" + name + ".png")).string();
+    if (!image.save(QString::fromStdString(path))) {
+      throw Error("cannot write '" + path + "' (missing folder, disk full or no permission?)");
+    }
+    written.push_back(path);
+  }
+  return written;
+}
 
 void plotSaliencyScores(QCustomPlot* plot, const std::vector<ScoreSummary>& summaries) {
   plot->clearGraphs();

@@ -115,7 +115,12 @@ std::vector<std::string> writeStudyPlots(const study::SessionStore& store, const
   std::vector<std::string> annotation;
   if (study::hasAnnotationTables(store)) {
     const std::vector<ScoreSummary> s = study::annotationScoreSummaries(store, options);
-    if (!s.empty()) annotation = writeAnnotationPlots(s, dir);
+    if (!s.empty()) {
+      annotation = writeAnnotationPlots(s, dir);
+      const auto per_object =
+          writeConsensusFigures(study::annotationConsensus(store, options), dir);
+      annotation.insert(annotation.end(), per_object.begin(), per_object.end());
+    }
   }
   const std::filesystem::path md = std::filesystem::path(dir) / "report.md";
   if (std::filesystem::is_regular_file(md)) {

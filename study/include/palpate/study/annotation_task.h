@@ -165,6 +165,18 @@ struct AnnotationExportSummary {
 // included; subject_kind and pilot columns say which). Nothing written for a store without
 // annotation trials.
 AnnotationExportSummary exportAnnotations(const SessionStore& store, const std::string& dir);
+// Per scene with confirmed annotations (included as `options` says), in (object, trial) order:
+// its points, the algorithm's map and the annotators' consensus (the mean label per point).
+struct SceneConsensus {
+  std::string object;
+  int trial_index = 0;
+  std::size_t annotators = 0;
+  CloudPtr cloud;
+  std::vector<double> saliency;
+  std::vector<double> consensus;
+};
+std::vector<SceneConsensus> annotationConsensus(const SessionStore& store,
+                                                const AnalysisOptions& options);
 // The pooled means with bootstrap intervals of the report's table (per map, metric and whether
 // against the consensus), over scoreAnnotations(store, options); empty without confirmed trials.
 std::vector<ScoreSummary> annotationScoreSummaries(const SessionStore& store,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "palpate/core/saliency_scores.h"
+#include "palpate/study/annotation_task.h"
 
 class QCustomPlot;
 
@@ -23,5 +24,14 @@ void plotSaliencyScores(QCustomPlot* plot, const std::vector<ScoreSummary>& summ
 // Throws palpate::Error as exportPlot does.
 std::vector<std::string> writeAnnotationPlots(const std::vector<ScoreSummary>& summaries,
                                               const std::string& dir);
+
+// The algorithm's map beside the consensus for each object (its first scene with annotations):
+// the scene's points seen along their axis of least spread (an orthographic view, nearer points
+// drawn over farther ones), coloured by the heat map (heatColour) of the algorithm's saliency on
+// the left and of the consensus (the share of annotators who painted the point) on the right.
+// Drawn with QPainter, so no display is needed. saliency_vs_consensus_<object>.png in `dir`;
+// returns the files. Throws palpate::Error when a file cannot be written.
+std::vector<std::string> writeConsensusFigures(const std::vector<study::SceneConsensus>& scenes,
+                                               const std::string& dir);
 
 }  // namespace palpate::widgets
