@@ -202,7 +202,7 @@ TEST(AnnotationGui, FileModeRefusesAMissingOutAndAForeignLabelsFile) {
   }
 }
 
-std::string annotationStudy(const std::string& dir) {
+std::string annotationStudy(const std::string& dir, bool pilot = false) {
   const std::string ycb = std::string(PALPATE_RESOURCES) + "/samples/objects/ycb/";
   const std::string yaml = dir + "/study.yaml";
   std::ofstream(yaml) << "palpate_study: 1\n"
@@ -216,15 +216,16 @@ std::string annotationStudy(const std::string& dir) {
                          "  - {name: mug, abbreviation: mug, mesh: "
                       << ycb
                       << "025_mug.ply}\n"
-                         "participants:\n  - id: P01\n";
+                         "participants:\n  - {id: P01"
+                      << (pilot ? ", pilot: true" : "") << "}\n";
   return yaml;
 }
 
 // The study window's options over annotationStudy's store, on the simulated depth camera.
-GuiOptions annotationOptions(const std::string& dir) {
+GuiOptions annotationOptions(const std::string& dir, bool pilot = false) {
   study::registerSimulationBackends();
   GuiOptions o;
-  o.study = annotationStudy(dir);
+  o.study = annotationStudy(dir, pilot);
   o.store = dir + "/store";
   o.backend = "sim";
   return o;
@@ -375,11 +376,12 @@ TEST(AnnotationGui, AStudyKilledWithSigkillBetweenStrokesResumesItsPaintingExact
 }
 
 // The practice trial: handed to the subject from the operator's dock, painted and confirmed, with
-// nothing in the store; the study's own trial is still pending.
+// nothing in the store; the study's own trial (of a pilot participant, listed as such) is still
+// pending.
 TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   PALPATE_REQUIRE_DISPLAY();
   TempDir dir;
-  MainWindow w(annotationOptions(dir.path()));
+  MainWindow w(annotationOptions(dir.path(), /*pilot=*/true));
   w.resize(1280, 800);
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
@@ -387,7 +389,8 @@ TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   AnnotationSession& a = *w.annotation();
   ASSERT_NE(a.operatorDock(), nullptr);
   EXPECT_TRUE(a.operatorDock()->toggleViewAction()->isChecked());  // open for the operator
-  EXPECT_EQ(a.trialList()->rowCount(), 1);
+  ASSERT_EQ(a.trialList()->rowCount(), 1);
+  EXPECT_EQ(a.trialList()->item(0, 0)->text(), "P01 (pilot)");  // the pilot flag, as for grasps
   a.practiceButton()->click();
   QTest::qWait(50);
   ASSERT_TRUE(w.subjectMode());
@@ -401,6 +404,7 @@ TEST(AnnotationGui, APracticeTrialPaintsAndConfirmsWithNothingRecorded) {
   const auto rows = study::annotationTrials(w.study()->store());
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].status, study::AnnotationStatus::kPending);
+  EXPECT_TRUE(rows[0].pilot);
   EXPECT_TRUE(study::annotationStrokes(w.study()->store(), rows[0].id).empty());
   // The operator takes the view back: their Annotation dock is back as it was.
   EXPECT_FALSE(a.operatorDock()->isVisible());
