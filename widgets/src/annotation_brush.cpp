@@ -15,13 +15,18 @@ using study::StrokeKind;
 std::vector<int> pointsUnderBrush(const Cloud& cloud, const ViewProjection& view,
                                   const DepthOccluder& occluder, const Eigen::Vector2d& centre,
                                   double radius_px) {
+  return pointsUnderStroke(cloud, view, occluder, centre, centre, radius_px);
+}
+
+std::vector<int> pointsUnderStroke(const Cloud& cloud, const ViewProjection& view,
+                                   const DepthOccluder& occluder, const Eigen::Vector2d& from,
+                                   const Eigen::Vector2d& to, double radius_px) {
   if (!(radius_px > 0.0)) throw Error("brush: the radius must be > 0 px");
   // The camera's position in the world, for the normals' facing test.
   const Eigen::Matrix4d eye_to_world = view.world_to_eye.inverse();
   const Eigen::Vector3d eye = eye_to_world.block<3, 1>(0, 3);
   const Eigen::Vector3d forward = -eye_to_world.block<3, 1>(0, 2).normalized();
   const bool orthographic = std::abs(view.world_to_ndc(3, 2)) < 1e-12;
-  const double r2 = radius_px * radius_px;
   std::vector<int> out;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const PointT& p = cloud[i];
@@ -29,7 +34,7 @@ std::vector<int> pointsUnderBrush(const Cloud& cloud, const ViewProjection& view
     const Eigen::Vector3d w(p.x, p.y, p.z);
     Eigen::Vector2d px;
     double depth = 0;
-    if (!view.project(w, px, depth) || (px - centre).squaredNorm() > r2) continue;
+    if (!view.project(w, px, depth) || segmentDistance(px, from, to) > radius_px) continue;
     const Eigen::Vector3d n(p.normal_x, p.normal_y, p.normal_z);
     if (n.allFinite()) {
       const Eigen::Vector3d to_eye = orthographic ? Eigen::Vector3d(-forward) : (eye - w);
