@@ -77,7 +77,9 @@ if(PALPATE_BUILD_GUI)
     ${CMAKE_SOURCE_DIR}/app/src/gui_main_window.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_study.cpp
     ${CMAKE_SOURCE_DIR}/app/src/gui_subject_mode.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_inputs.cpp
     ${CMAKE_SOURCE_DIR}/app/src/gui_annotate.cpp ${CMAKE_SOURCE_DIR}/app/src/gui_annotate_study.cpp)
-  target_include_directories(palpate_widgets_tests PRIVATE ${CMAKE_SOURCE_DIR}/app/src)
+  # ... and capture_viewpoint.h, internal to the widgets library, is tested directly.
+  target_include_directories(palpate_widgets_tests PRIVATE ${CMAKE_SOURCE_DIR}/app/src
+                                                           ${CMAKE_SOURCE_DIR}/widgets/src)
   target_compile_definitions(palpate_widgets_tests PRIVATE
     PALPATE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
   set_target_properties(palpate_widgets_tests PROPERTIES AUTOMOC ON)

@@ -186,6 +186,19 @@ void CloudScene::setStandardView(StandardView view) {
       break;
     case StandardView::kCapture:
       dir = Eigen::Vector3d(-1, -1, 1).normalized();
+      if (d.surface.poly && d.surface.from_grid && d.surface.has_capture_eye) {
+        // From where the camera stood, the image's up as up (a scene's mean facing is its
+        // table's normal, which looks down on the objects).
+        double b[6];
+        d.surface.poly->GetBounds(b);
+        const Eigen::Vector3d centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+        const Eigen::Vector3d back = d.surface.capture_eye - centre;
+        if (back.norm() > 1e-6) {
+          dir = back.normalized();
+          up = d.surface.capture_up;
+          break;
+        }
+      }
       if (d.surface.poly && d.surface.from_grid && d.surface.facing.norm() > 0.0) {
         dir = d.surface.facing;
         if (std::abs(dir.z()) > 0.95) up = Eigen::Vector3d::UnitY();

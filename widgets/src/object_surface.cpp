@@ -16,6 +16,7 @@
 #include <vtkPolyDataNormals.h>
 #include <vtkWindowedSincPolyDataFilter.h>
 
+#include "capture_viewpoint.h"
 #include "palpate/core/normals.h"
 
 namespace palpate::widgets::detail {
@@ -314,6 +315,13 @@ BuiltSurface gridSurface(vtkPolyData* points, const CloudGrid& cells, const Surf
   out.from_grid = true;
   out.triangles = m.triangles;
   if (m.facing.norm() > 1e-12) out.facing = m.facing.normalized();
+  const std::vector<Eigen::Vector3f> samples(m.pos.begin(),
+                                             m.pos.begin() + static_cast<long>(m.samples));
+  if (const auto eye = detail::captureViewpoint(samples, cells.row, cells.col)) {
+    out.has_capture_eye = true;
+    out.capture_eye = eye->eye;
+    out.capture_up = eye->up;
+  }
   return out;
 }
 

@@ -53,6 +53,11 @@ struct BuiltSurface {
   // The grid's winding (row down, column right, as the camera's image) makes it point towards
   // the camera that took the capture.
   Eigen::Vector3d facing = Eigen::Vector3d::Zero();
+  // Grid surfaces: where the capture was taken from (its camera's centre and image up, fitted to
+  // the grid: capture_viewpoint.h); unset when the samples cannot fix a camera.
+  bool has_capture_eye = false;
+  Eigen::Vector3d capture_eye = Eigen::Vector3d::Zero();
+  Eigen::Vector3d capture_up = Eigen::Vector3d::UnitZ();
 };
 
 // The cells of `kept` (indices into the cloud of `points`' points, in order) on the grid: the
