@@ -4,7 +4,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 set(PALPATE_PCL_COMPONENTS common io search kdtree octree features filters segmentation
     sample_consensus surface)
 find_package(PCL 1.13 REQUIRED COMPONENTS ${PALPATE_PCL_COMPONENTS})
-# OpenCV's core and imgproc only (the pads' colour map); not imgcodecs, which loads GDAL and over a
+# OpenCV's core and imgproc only, at build time (the pads' colour map, hardware/tools/); not
+# imgcodecs, which loads GDAL and over a
 # hundred libraries more. The pressure images are written with libpng (libpng-dev).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(PNG REQUIRED)

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include <png.h>
-#include <opencv2/imgproc.hpp>
 
+#include "inferno_table.h"
 #include "palpate/core/error.h"
 
 namespace palpate::hw {
@@ -149,23 +149,18 @@ void writePressurePng(const std::string& path, const PressureFrame& f, double fu
                 std::to_string(f.kpa.size()) + " values, not " + std::to_string(f.rows) + " x " +
                 std::to_string(f.cols));
   }
-  cv::Mat grey(f.rows, f.cols, CV_8UC1);
-  for (int r = 0; r < f.rows; ++r)
-    for (int c = 0; c < f.cols; ++c)
-      grey.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(
-          std::lround(255.0 * std::clamp(f.at(r, c) / full_scale, 0.0, 1.0)));
-  cv::Mat colour;  // BGR, one pixel per taxel
-  cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
-  // Each taxel as a scale x scale block, written with libpng's simplified API (not OpenCV's
-  // imgcodecs, which would load GDAL and 120 other libraries into every headless command:
+  // Each taxel as a scale x scale block in the inferno colour map (OpenCV's, as a generated
+  // table: hardware/tools/inferno_table.cpp), written with libpng's simplified API (OpenCV's
+  // imgcodecs would load GDAL and 120 other libraries into every headless command:
   // docs/architecture.md "The two executables").
   const int width = f.cols * scale, height = f.rows * scale;
   std::vector<png_byte> rgb(static_cast<std::size_t>(width) * height * 3);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      const auto& bgr = colour.at<cv::Vec3b>(y / scale, x / scale);
-      png_byte* px = &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
-      px[0] = bgr[2], px[1] = bgr[1], px[2] = bgr[0];
+      const auto level = static_cast<std::size_t>(
+          std::lround(255.0 * std::clamp(f.at(y / scale, x / scale) / full_scale, 0.0, 1.0)));
+      const auto& c = detail::kInfernoRgb[level];
+      std::copy(c.begin(), c.end(), &rgb[(static_cast<std::size_t>(y) * width + x) * 3]);
     }
   png_image image{};
   image.version = PNG_IMAGE_VERSION;

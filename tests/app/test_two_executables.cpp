@@ -46,13 +46,13 @@ TEST(TwoExecutables, TheHeadlessPartLoadsNoQtAndNoVtkRendering) {
     EXPECT_EQ(libs.find(gui), std::string::npos) << gui << " in:\n" << libs;
   }
   // Nor PCL's segmentation and features libraries (the PCL module loads them when a command needs
-  // supervoxels, LCCP or VFH) or OpenCV's image codecs (GDAL and a hundred more).
+  // supervoxels, LCCP or VFH) or OpenCV (its inferno colour map is a table made at build time).
   for (const char* heavy :
-       {"libpcl_segmentation", "libpcl_features", "libopencv_imgcodecs", "libgdal"}) {
+       {"libpcl_segmentation", "libpcl_features", "libopencv", "libgdal", "libGLX", "libX11"}) {
     EXPECT_EQ(libs.find(heavy), std::string::npos) << heavy << " in:\n" << libs;
   }
-  // What remains of VTK (and OpenCV's GLX) comes with libpcl_io and libopencv_core themselves
-  // (docs/architecture.md "The two executables"); palpate names no VTK, GL or X library.
+  // What remains of VTK comes with libpcl_io itself (docs/architecture.md "The two
+  // executables"); palpate names no VTK, GL or X library.
   const std::string direct = directLibraries(PALPATE_BINARY);
   ASSERT_NE(direct.find("libpcl_common"), std::string::npos) << direct;  // readelf ran
   for (const char* gui : {"libQt5", "libvtk", "libGL", "libX11", "libQCustomPlot"}) {
