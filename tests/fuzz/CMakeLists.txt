@@ -54,7 +54,7 @@ palpate_fuzz_library(palpate_fuzz_hardware
 # selection ranking names live in core's selection.cpp, and the camera section (the camera file
 # reader, pose files and the Kinova camera's parameters, without its GStreamer driver).
 palpate_fuzz_library(palpate_fuzz_study
-  SOURCES ${_src}/study/src/study_definition.cpp ${_src}/study/src/study_util.cpp
+  SOURCES ${_src}/study/src/study_definition.cpp ${_src}/study/src/study_schedule.cpp ${_src}/study/src/study_util.cpp
           ${_src}/study/src/analysis_settings.cpp ${_src}/core/src/annotation_rule_names.cpp
           ${_src}/study/src/camera_settings.cpp
           ${_src}/core/src/method_params.cpp ${_src}/core/src/selection.cpp
