@@ -69,7 +69,12 @@ void drawPlot(QCustomPlot* plot, const study::SweepPlot& p) {
   const double margin = std::max((hi - lo) * 0.1, 0.05);
   plot->yAxis->setRange(lo - margin, hi + margin);
   plot->xAxis->setLabel(QString::fromStdString(p.key));
-  plot->yAxis->setLabel(QString::fromStdString(p.metric_label));
+  // A long label on two lines (its parenthesis below), so that it fits the plot's height.
+  QString y_label = QString::fromStdString(p.metric_label);
+  if (y_label.size() > 30 && y_label.contains(" (")) {
+    y_label.replace(y_label.indexOf(" ("), 2, "\n(");
+  }
+  plot->yAxis->setLabel(y_label);
   if (p.default_index >= 0) {
     auto* line = new QCPItemStraightLine(plot);
     line->point1->setCoords(p.x[p.default_index], 0.0);
@@ -85,8 +90,10 @@ void drawPlot(QCustomPlot* plot, const study::SweepPlot& p) {
   plot->plotLayout()->insertRow(0);
   plot->plotLayout()->addElement(
       0, 0,
-      new QCPTextElement(plot, QString::fromStdString(p.fixed.empty() ? p.key : p.fixed),
-                         QFont("sans", 8)));
+      // The other keys' settings, one per line: on one line they ran off the plot.
+      new QCPTextElement(
+          plot, QString::fromStdString(p.fixed.empty() ? p.key : p.fixed).replace("), ", ")\n"),
+          QFont("sans", 8)));
   plot->legend->setVisible(true);
   plot->replot();
 }
@@ -120,7 +127,7 @@ std::vector<std::string> writeSweepPlots(const std::vector<study::SweepPlot>& pl
     drawPlot(&plot, p);
     for (const char* ext : {"png", "svg"}) {
       const std::string path = (fs::path(dir) / (stem + "." + ext)).string();
-      exportPlot(&plot, QString::fromStdString(path), 640, 420);
+      exportPlot(&plot, QString::fromStdString(path), 640, 480);
       files.push_back(path);
     }
     section += "![" + stem + "](" + stem + ".png)\n";
