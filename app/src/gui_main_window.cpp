@@ -70,7 +70,25 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   setWindowTitle("Palpate");
   model_ = new widgets::GraspListModel(this);
   selection_ = new widgets::SubjectSelection(model_, this);
+  buildCentral();
+  buildDocks();
+  connectInspector();
+  connectSubjectTask();
+  buildMenus();
+  buildAnnotation();
+  if (!view_->glAvailable())
+    showMessage("3D view unavailable: " + view_->unavailableReason(), true);
+  if (!options_.events_out.empty()) {
+    events_out_.open(options_.events_out, std::ios::app);
+    if (!events_out_)
+      showMessage(
+          QString("Cannot write events to %1").arg(QString::fromStdString(options_.events_out)),
+          true);
+  }
+}
 
+// The message bar above the 3D view.
+void MainWindow::buildCentral() {
   auto* central = new QWidget(this);
   auto* layout = new QVBoxLayout(central);
   layout->setContentsMargins(0, 0, 0, 0);
@@ -82,7 +100,10 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   layout->addWidget(message_);
   layout->addWidget(view_, 1);
   setCentralWidget(central);
+}
 
+// The subject's task panel (right) and the operator's docks (left, and the comparison below).
+void MainWindow::buildDocks() {
   subject_panel_ = new widgets::SubjectPanel(selection_, this);
   layer_panel_ = new widgets::LayerPanel(view_, this);
   comparison_ = new widgets::ComparisonPanel(this);
@@ -113,6 +134,10 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   tabifyDockWidget(layer_dock_, inspector_dock_);
   inspector_dock_->setVisible(false);
   QTimer::singleShot(0, subject_dock_, &QWidget::raise);  // once the tabs exist
+}
+
+// The supervoxel inspector: a click inspects the supervoxel under it, a new map redraws the layers.
+void MainWindow::connectInspector() {
   // A click inspects the supervoxel under it (operator, inspector open).
   connect(view_, &widgets::CloudView::clicked, this, [this](const QPointF& pos) {
     if (subject_mode_ || !inspector_dock_->isVisible()) return;
@@ -135,7 +160,10 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
             }
             layer_panel_->refresh();
           });
+}
 
+// The subject's picks, view changes and task panel, to the view and the store.
+void MainWindow::connectSubjectTask() {
   // In a study only the subject picks, and only the subject's view changes are theirs; in file
   // mode (demos) the operator may try the picking too.
   connect(view_, &widgets::CloudView::glyphClicked, selection_, [this](int row) {
@@ -166,7 +194,10 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(selection_, &widgets::SubjectSelection::event, this, &MainWindow::onSubjectEvent);
   connect(selection_, &widgets::SubjectSelection::refused, this,
           [this](const QString& why) { statusBar()->showMessage(why, 4000); });
-  buildMenus();
+}
+
+// The annotation task (gui_annotate.h), which takes the view for its scenes.
+void MainWindow::buildAnnotation() {
   annotation_ = new AnnotationSession(this, view_);
   connect(annotation_, &AnnotationSession::sceneTaken, this, [this] {
     // An annotation scene has the view: no grasp trial, pool or picks behind it.
@@ -179,15 +210,6 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   connect(annotation_, &AnnotationSession::subjectModeRequested, this,
           [this](bool subject) { setSubjectMode(subject); });
   connect(annotation_, &AnnotationSession::message, this, &MainWindow::showMessage);
-  if (!view_->glAvailable())
-    showMessage("3D view unavailable: " + view_->unavailableReason(), true);
-  if (!options_.events_out.empty()) {
-    events_out_.open(options_.events_out, std::ios::app);
-    if (!events_out_)
-      showMessage(
-          QString("Cannot write events to %1").arg(QString::fromStdString(options_.events_out)),
-          true);
-  }
 }
 
 MainWindow::~MainWindow() = default;

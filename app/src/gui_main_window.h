@@ -89,6 +89,12 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  // The constructor's steps.
+  void buildCentral();
+  void buildDocks();
+  void connectInspector();
+  void connectSubjectTask();
+  void buildAnnotation();
   QWidget* buildEventLog();
   // gui_subject_mode.cpp
   bool confirmLeavingSubject();
