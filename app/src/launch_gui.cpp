@@ -11,6 +11,7 @@
 
 #include "gui_commands.h"
 #include "palpate/core/error.h"
+#include "palpate/core/program_paths.h"
 
 extern char** environ;
 
@@ -30,18 +31,15 @@ bool wantsGuiPart(int argc, char** argv) {
 }
 
 std::string guiPartPath() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error("cannot read /proc/self/exe to find palpate-gui: " + ec.message());
-  const fs::path installed =
-      (exe.parent_path().parent_path() / PALPATE_INSTALL_LIBEXECDIR / kGuiPartName)
-          .lexically_normal();
-  const fs::path beside = exe.parent_path() / kGuiPartName;
-  for (const fs::path& p : {installed, beside}) {
+  const std::vector<fs::path> candidates =
+      installedOrBeside(PALPATE_INSTALL_LIBEXECDIR, kGuiPartName);
+  if (candidates.empty()) throw Error("cannot read /proc/self/exe to find palpate-gui");
+  for (const fs::path& p : candidates) {
     if (access(p.c_str(), X_OK) == 0) return p.string();
   }
   throw Error("the commands that draw (gui, render, figures) are in " + std::string(kGuiPartName) +
-              ", which is neither at " + installed.string() + " nor at " + beside.string() +
+              ", which is neither at " + candidates[0].string() + " nor at " +
+              candidates[1].string() +
               "; reinstall Palpate, or build the palpate-gui target (a build with "
               "PALPATE_BUILD_GUI=OFF has none)");
 }

@@ -9,6 +9,7 @@
 
 #include "command_registry.h"
 #include "palpate/core/error.h"
+#include "palpate/core/program_paths.h"
 
 namespace palpate::app {
 
@@ -22,12 +23,6 @@ bool hasResources(const fs::path& dir) {
          fs::is_directory(dir / "hands", ec);
 }
 
-fs::path executablePath() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : p;
-}
-
 }  // namespace
 
 std::string resourceDir() {
@@ -38,7 +33,7 @@ std::string resourceDir() {
                 "' has no hands/, samples/ and studies/; point it at Palpate's resources folder "
                 "or unset it");
   }
-  const fs::path exe = executablePath();
+  const fs::path exe = programPath();
   if (!exe.empty()) {
     const fs::path installed =
         (exe.parent_path().parent_path() / PALPATE_INSTALL_DATADIR / "palpate").lexically_normal();

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "palpate/core/error.h"
+#include "palpate/core/program_paths.h"
 
 // Weak: null unless the module is linked into the program.
 extern "C" const palpate::detail::PclCompute* palpate_pcl_compute_v1() __attribute__((weak));
@@ -25,20 +26,16 @@ constexpr const char* kEntryPoint = "palpate_pcl_compute_v1";
 
 const PclCompute* loadModule() {
   if (palpate_pcl_compute_v1 != nullptr) return palpate_pcl_compute_v1();
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   std::string tried;
-  for (const fs::path& dir :
-       {exe.parent_path().parent_path() / PALPATE_INSTALL_LIBDIR / "palpate", exe.parent_path()}) {
-    const fs::path path = (dir / kModuleName).lexically_normal();
+  for (const fs::path& path :
+       installedOrBeside(std::string(PALPATE_INSTALL_LIBDIR) + "/palpate", kModuleName)) {
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* why = dlerror();  // names the path
       const std::string text = why ? why : path.string() + ": not loadable";
-      // The module is there but its segments do not fit (ulimit -v): the out-of-memory message
-      // (command_line.cpp), not "reinstall".
-      // glibc says "cannot allocate memory" or "failed to map segment" (of the module or of a
-      // library it needs) when the address space is exhausted.
+      // The module is there but its segments do not fit (ulimit -v; glibc says "cannot allocate
+      // memory" or "failed to map segment", of the module or of a library it needs): the
+      // out-of-memory message (command_line.cpp), not "reinstall".
       if (text.find("Cannot allocate memory") != std::string::npos ||
           text.find("failed to map segment") != std::string::npos) {
         throw std::bad_alloc();
