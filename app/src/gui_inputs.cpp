@@ -130,6 +130,26 @@ std::vector<double> readPointProperty(const std::string& path, const std::string
   return out;
 }
 
+namespace {
+
+// Writes `text` to `path` through a temporary file, so a reader never sees half a file.
+void replaceWithJson(const std::string& path, const std::string& text, const char* option) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text << "\n";
+    if (!out) {
+      throw Error(std::string("cannot write ") + option + " '" + path +
+                  "' (folder missing, disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(std::string("cannot write ") + option + " '" + path + "': " + ec.message());
+}
+
+}  // namespace
+
 void writeMarkTargets(const widgets::CloudView& view, const std::string& path) {
   nlohmann::json marks = nlohmann::json::array();
   int clickable = 0;
@@ -159,15 +179,27 @@ void writeMarkTargets(const widgets::CloudView& view, const std::string& path) {
       {"clickable", clickable},
       {"marks", marks},
   };
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(1) << "\n";
-    if (!out) throw Error("cannot write --markers-out '" + path + "' (folder missing, disk full?)");
+  replaceWithJson(path, j.dump(1), "--markers-out");
+}
+
+void writeSampleTargets(const widgets::CloudView& view, const std::string& path) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const widgets::CloudView::SampleTarget& t : view.sampleTargets()) {
+    if (!std::isfinite(t.pixel.x()) || !std::isfinite(t.pixel.y())) continue;
+    samples.push_back({t.row, t.col, t.pixel.x(), t.pixel.y(), t.xyz.x(), t.xyz.y(), t.xyz.z()});
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot write --markers-out '" + path + "': " + ec.message());
+  const QWidget* w = view.renderWidget();
+  const double ratio = w ? w->devicePixelRatioF() : 1.0;
+  const nlohmann::json j = {
+      {"image_width", w ? static_cast<int>(std::lround(w->width() * ratio)) : 0},
+      {"image_height", w ? static_cast<int>(std::lround(w->height() * ratio)) : 0},
+      {"note",
+       "per sample: grid row, grid column, x, y (pixels of --view-screenshot's image, origin "
+       "top-left), and the sample's position (m)"},
+      {"fields", {"row", "col", "x", "y", "X", "Y", "Z"}},
+      {"samples", samples},
+  };
+  replaceWithJson(path, j.dump(), "--samples-out");
 }
 
 std::vector<int> toLabels(const std::vector<double>& values) {

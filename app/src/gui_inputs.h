@@ -24,6 +24,13 @@ namespace palpate::app {
 // written.
 void writeMarkTargets(const widgets::CloudView& view, const std::string& path);
 
+// `palpate gui --samples-out FILE`: writes (replacing the file) JSON with the view's image size
+// and, for every grid sample of the object that projects into the view, its grid row and column,
+// its pixel in --view-screenshot's image and its position (m), for the gap measure
+// (docs/subject_view.md "How it is measured"). Throws palpate::Error when the file cannot be
+// written.
+void writeSampleTargets(const widgets::CloudView& view, const std::string& path);
+
 // A per-point numeric property of a PCD or PLY file ("label", "saliency", ...), in file order,
 // converted from any numeric type. Throws palpate::Error naming the file and the fields present
 // when the property is missing, or the file is unreadable.

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include <QApplication>
+#include <QColor>
 #include <QTimer>
 
 #include "command_registry.h"
@@ -29,11 +30,12 @@ bool platformCanStart(std::string* why) {
   return widgets::xDisplayAvailable(why);
 }
 
-// --markers-out: a failure to write is said on stderr once per call, never fatal.
-void writeMarkers(const MainWindow& window, const std::string& path) {
-  if (path.empty()) return;
+// --markers-out and --samples-out: a failure to write is said on stderr once per call, never
+// fatal.
+void writeMarkers(const MainWindow& window, const GuiOptions& options) {
   try {
-    writeMarkTargets(*window.view(), path);
+    if (!options.markers_out.empty()) writeMarkTargets(*window.view(), options.markers_out);
+    if (!options.samples_out.empty()) writeSampleTargets(*window.view(), options.samples_out);
   } catch (const Error& e) {
     std::cerr << "palpate: " << e.what() << "\n";
   }
@@ -62,16 +64,19 @@ int runGui(const GuiOptions& options, const char* argv0) {
     window.show();
   }
   window.view()->setObjectStyle(widgets::objectStyleFromString(options.object_style));
+  if (!options.view_background.empty()) {
+    window.view()->setBackground(QColor(QString::fromStdString(options.view_background)));
+  }
   window.start();  // loads files; errors are shown in the window, never fatal
-  if (!options.screenshot.empty() || !options.view_screenshot.empty() ||
-      !options.markers_out.empty()) {
+  const bool listing = !options.markers_out.empty() || !options.samples_out.empty();
+  if (!options.screenshot.empty() || !options.view_screenshot.empty() || listing) {
     auto shoot = [&window, &options] {
       window.saveScreenshots(options.screenshot, options.view_screenshot);
-      writeMarkers(window, options.markers_out);
+      writeMarkers(window, options);
     };
-    if (!options.markers_out.empty()) {
+    if (listing) {
       QObject::connect(window.view(), &widgets::CloudView::viewChanged, &window,
-                       [&window, &options] { writeMarkers(window, options.markers_out); });
+                       [&window, &options] { writeMarkers(window, options); });
     }
     if (window.autoRunning()) {
       // Once the trial's scene is shown (and the subject has the view, in subject mode).
@@ -137,6 +142,18 @@ const RegisterCommand kRegister("gui", [](CLI::App& parent) {
                   "Write JSON of every visible pool mark's grasp id and the pixel of the "
                   "--view-screenshot image where a click picks it, once shown and after each "
                   "view change (automated usability tests)");
+  cmd->add_option("--samples-out", o->samples_out,
+                  "Write JSON of every grid sample of the object (cell, position) and its pixel "
+                  "in the --view-screenshot image, when --markers-out would be (the gap measure, "
+                  "docs/subject_view.md)");
+  cmd->add_option("--view-background", o->view_background,
+                  "The 3D view's background colour, #RRGGBB (default: dark blue-grey); two "
+                  "screenshots with two backgrounds tell the background from the object")
+      ->check([](const std::string& v) {
+        return v.size() == 7 && QColor(QString::fromStdString(v)).isValid()
+                   ? std::string()
+                   : "'" + v + "' is not a colour; give it as #RRGGBB, e.g. #000000";
+      });
   cmd->add_option("--object", o->object_style,
                   "How the object is drawn: surface (triangles over the capture's depth grid, "
                   "else splats) | points (supervoxel debugging)")

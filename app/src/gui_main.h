@@ -34,8 +34,12 @@ struct GuiOptions {
   // JSON of every visible pool mark's grasp id and where a click picks it (in the pixels of
   // view_screenshot's image), written once the view is shown and again after each view change.
   std::string markers_out;
+  // JSON of every grid sample's cell and pixel in view_screenshot's image (the gap measure:
+  // docs/subject_view.md "How it is measured"), written when markers_out is.
+  std::string samples_out;
+  std::string view_background;           // "#RRGGBB": the 3D view's background; empty = the default
   std::string object_style = "surface";  // surface | points (CloudView::setObjectStyle)
-  int quit_after_ms = -1;       // >= 0: close by itself (tests, screenshots)
+  int quit_after_ms = -1;                // >= 0: close by itself (tests, screenshots)
   // `--annotate`: paint `cloud` and write the labels to `annotate_out` on Confirm (gui_annotate.h).
   bool annotate = false;
   std::string annotate_out;

@@ -5,9 +5,12 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <QColor>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "palpate/core/cloud_io.h"
+#include "palpate/widgets/view_metrics.h"
 #include "study_test_util.h"
 #include "widget_test_util.h"
 
@@ -138,6 +141,56 @@ TEST(GuiBinary, ScriptedPicksAreWrittenAsEventsWhileTheGuiRuns) {
   EXPECT_EQ(lines[1]["picks"], (std::vector<int>{3, 5}));
   EXPECT_GT(lines[1]["monotonic_ns"].get<long long>(), lines[0]["monotonic_ns"].get<long long>());
   EXPECT_TRUE(fs::exists(shot) && fs::file_size(shot) > 1000);
+}
+
+TEST(GuiBinary, TheViewBackgroundReachesTheScreenshotAndTheSamplesAreListed) {
+  PALPATE_REQUIRE_DISPLAY();
+  const fs::path dir = freshDir("palpate_gui_background");
+  // A 30 x 30 sample grid (a dome), saved with its grid cells: drawn as a grid surface.
+  auto cloud = std::make_shared<Cloud>();
+  CloudGrid grid;
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 30; ++c) {
+      PointT p;
+      p.x = 0.004f * (c - 15), p.y = 0.004f * (r - 15);
+      p.z = 0.5f - 0.02f * std::exp(-(p.x * p.x + p.y * p.y) / 0.001f);
+      p.r = 200, p.g = 120, p.b = 60;
+      cloud->push_back(p);
+      grid.row.push_back(r);
+      grid.col.push_back(c);
+    }
+  }
+  const std::string pcd = (dir / "dome.pcd").string();
+  saveCloud(pcd, *cloud, grid);
+  for (const std::string colour : {"#ff0000", "#00ff80"}) {
+    const fs::path shot = dir / ("view" + colour.substr(1) + ".png"), list = dir / "samples.json";
+    const CliResult r = runCli("gui --cloud " + pcd + " --mode subject --view-background '" +
+                                   colour + "' --view-screenshot " + shot.string() +
+                                   " --samples-out " + list.string() + " --quit-after 2500",
+                               "QT_QPA_PLATFORM=offscreen ");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const widgets::RenderedImage img = widgets::readPng(shot.string());
+    const QColor want(QString::fromStdString(colour));
+    EXPECT_EQ(img.rgb[0], want.red()) << colour;  // the top-left pixel: background
+    EXPECT_EQ(img.rgb[1], want.green()) << colour;
+    EXPECT_EQ(img.rgb[2], want.blue()) << colour;
+    const std::vector<widgets::ScreenSample> samples = widgets::readScreenSamples(list.string());
+    ASSERT_EQ(samples.size(), 900u);
+    for (const widgets::ScreenSample& q : samples) {  // each in the image, on the object
+      ASSERT_TRUE(q.x >= 0 && q.y >= 0 && q.x < img.width && q.y < img.height);
+    }
+    const widgets::ScreenSample& mid = samples[15 * 30 + 15];
+    EXPECT_EQ(mid.row, 15);
+    EXPECT_EQ(mid.col, 15);
+    const std::size_t at = 3 * (static_cast<std::size_t>(mid.y) * img.width + mid.x);
+    EXPECT_FALSE(img.rgb[at] == want.red() && img.rgb[at + 1] == want.green() &&
+                 img.rgb[at + 2] == want.blue())
+        << "the middle sample's pixel shows the background";
+  }
+  const CliResult bad = runCli("gui --cloud " + pcd + " --view-background red --quit-after 0",
+                               "QT_QPA_PLATFORM=offscreen ");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("#RRGGBB"), std::string::npos) << bad.output;
 }
 
 bool containsDir(const fs::path& root, const std::string& name) {

@@ -436,6 +436,14 @@ void CloudScene::setPoolOpacity(double opacity) {
   impl_->grasp_layers.setPoolOpacity(opacity);
 }
 double CloudScene::poolOpacity() const { return impl_->grasp_layers.poolOpacity(); }
+void CloudScene::setBackground(const double rgb[3]) {
+  for (int k = 0; k < 3; ++k) {
+    if (!(rgb[k] >= 0.0 && rgb[k] <= 1.0))
+      throw Error("background colour channels must be in [0, 1]");
+  }
+  impl_->renderer->SetBackground(rgb[0], rgb[1], rgb[2]);
+  impl_->grasp_layers.setBackground(rgb);
+}
 const std::vector<char>& CloudScene::dimmedGlyphs() const { return impl_->dimmed; }
 
 void CloudScene::setGlyphStates(const std::vector<std::uint8_t>& states) {

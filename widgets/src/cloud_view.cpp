@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkCallbackCommand.h>
@@ -172,6 +173,13 @@ void CloudView::setPoolOpacity(double opacity) {
   render();
 }
 
+void CloudView::setBackground(const QColor& colour) {
+  if (!scene_) return;
+  const double rgb[3] = {colour.redF(), colour.greenF(), colour.blueF()};
+  scene_->setBackground(rgb);
+  render();
+}
+
 bool CloudView::overlayVisible(Overlay overlay) const {
   return scene_ && scene_->overlayVisible(overlay);
 }
@@ -293,9 +301,8 @@ std::vector<CloudView::MarkTarget> CloudView::markTargets() const {
   const QWidget* w = vtk_->widget;
   const ViewProjection view = projection();
   const DepthOccluder* occ = occluder();
-  const int* size = vtk_->window->GetSize();
-  const double sx = size[0] > 0 ? static_cast<double>(size[0]) / std::max(1, w->width()) : 1.0;
-  const double sy = size[1] > 0 ? static_cast<double>(size[1]) / std::max(1, w->height()) : 1.0;
+  const QPointF scale = frameScale();
+  const double sx = scale.x(), sy = scale.y();
   for (std::size_t i = 0; i < picker_.glyphs().size(); ++i) {
     MarkTarget t;
     t.row = static_cast<int>(i);
@@ -315,6 +322,40 @@ std::vector<CloudView::MarkTarget> CloudView::markTargets() const {
       }
     }
     if (seen) out.push_back(t);
+  }
+  return out;
+}
+
+QPointF CloudView::frameScale() const {
+  const QWidget* w = vtk_->widget;
+  const int* size = vtk_->window->GetSize();
+  return {size[0] > 0 ? static_cast<double>(size[0]) / std::max(1, w->width()) : 1.0,
+          size[1] > 0 ? static_cast<double>(size[1]) / std::max(1, w->height()) : 1.0};
+}
+
+std::vector<CloudView::SampleTarget> CloudView::sampleTargets() const {
+  std::vector<SampleTarget> out;
+  if (!scene_ || !cloud_) return out;
+  const Cloud& cloud = *cloud_;
+  const bool own = grid_.empty();
+  if (own && cloud.height <= 1) return out;
+  if (!own && grid_.size() != cloud.size()) return out;
+  const ViewProjection view = projection();
+  const QPointF scale = frameScale();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const PointT& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    SampleTarget t;
+    t.row = own ? static_cast<int>(i / cloud.width) : grid_.row[i];
+    t.col = own ? static_cast<int>(i % cloud.width) : grid_.col[i];
+    t.xyz = p.getVector3fMap();
+    Eigen::Vector2d px;
+    double depth = 0.0;
+    t.pixel = view.project(t.xyz.cast<double>(), px, depth)
+                  ? QPointF(px.x() * scale.x(), px.y() * scale.y())
+                  : QPointF(nan, nan);
+    out.push_back(t);
   }
   return out;
 }

@@ -104,6 +104,9 @@ class CloudScene {
   // The pool markers' opacity in [0, 1] (1 by default).
   void setPoolOpacity(double opacity);
   double poolOpacity() const;
+  // The view's background (RGB in [0, 1]; dark blue-grey by default). The dimmed markers are
+  // mixed towards it. Throws palpate::Error for a channel outside [0, 1].
+  void setBackground(const double rgb[3]);
   // One flag per grasp: its marker is drawn faded because both its contacts are hidden behind the
   // object from the current camera (updated before every frame).
   const std::vector<char>& dimmedGlyphs() const;

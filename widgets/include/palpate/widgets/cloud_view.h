@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include <QColor>
 #include <QImage>
 #include <QPointF>
 #include <QWidget>
@@ -56,6 +57,8 @@ class CloudView : public QWidget {
   bool overlayVisible(Overlay overlay) const;
   // The pool markers' opacity in [0, 1].
   void setPoolOpacity(double opacity);
+  // The view's background colour (CloudScene::setBackground; `palpate gui --view-background`).
+  void setBackground(const QColor& colour);
   // Clicks and hover do nothing while disabled (e.g. after the subject confirmed).
   void setPickingEnabled(bool enabled) { picking_enabled_ = enabled; }
   void setPickParams(const PickParams& params) { pick_params_ = params; }
@@ -84,6 +87,16 @@ class CloudView : public QWidget {
     bool clickable = false;  // false: covered by nearer marks everywhere; Tab reaches it
   };
   std::vector<MarkTarget> markTargets() const;
+
+  // Every finite sample of the cloud that has a depth-grid cell (setCloud's grid, else the
+  // organized cloud's own), with where it projects in grabFrame()'s image (what the gap measure
+  // uses: docs/subject_view.md "How it is measured"). Empty without a grid or GL.
+  struct SampleTarget {
+    int row = -1, col = -1;  // grid cell
+    Eigen::Vector3f xyz;     // the sample (m)
+    QPointF pixel;           // in grabFrame()'s image; NaN when it does not project
+  };
+  std::vector<SampleTarget> sampleTargets() const;
 
   // The glyph a click at `pos` (widget px) would pick (the nearest visible marker); index -1 for
   // none.
@@ -123,6 +136,8 @@ class CloudView : public QWidget {
 
  private:
   void syncGlyphs();
+  // grabFrame()'s image px per widget px (the device pixel ratio), per axis.
+  QPointF frameScale() const;
   void syncStates();
   void noteViewChange();
   void hoverAt(const QPointF& pos);
