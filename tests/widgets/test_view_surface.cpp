@@ -5,8 +5,10 @@
 // display (Xvfb).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <QApplication>
@@ -74,6 +76,22 @@ struct Shown {
     }
     return out;
   }
+  // The gap measure as `view_metrics gaps` takes it: two frames on black and on white, and the
+  // view's grid samples (none for splats: then all the background inside the outline counts).
+  GapMeasure gaps() {
+    view->setBackground(QColor(0, 0, 0));
+    const RenderedImage black = frame();
+    view->setBackground(QColor(255, 255, 255));
+    const RenderedImage white = frame();
+    std::vector<ScreenSample> samples;
+    for (const CloudView::SampleTarget& t : view->sampleTargets()) {
+      ScreenSample q;
+      q.row = t.row, q.col = t.col, q.x = t.pixel.x(), q.y = t.pixel.y();
+      for (int k = 0; k < 3; ++k) q.pos[k] = t.xyz[k];
+      samples.push_back(q);
+    }
+    return measureGaps(black, white, samples);
+  }
 };
 
 TEST(ViewSurface, AnOrganizedCaptureIsASurfaceWithoutGapsAndPointsShowThem) {
@@ -84,11 +102,11 @@ TEST(ViewSurface, AnOrganizedCaptureIsASurfaceWithoutGapsAndPointsShowThem) {
   s.view->setCloud(organizedBump(60, 60));
   s.view->setStandardView(StandardView::kTop);
   ASSERT_TRUE(s.view->scene()->drawnAsGridSurface());
-  const GapMeasure surface = measureGaps(s.frame());
+  const GapMeasure surface = s.gaps();
   s.view->setObjectStyle(ObjectStyle::kPoints);
   s.view->scene()->setPointSize(2.0);  // small squares: the gaps between them show
   EXPECT_FALSE(s.view->scene()->drawnAsGridSurface());
-  const GapMeasure points = measureGaps(s.frame());
+  const GapMeasure points = s.gaps();
   std::cout << "gaps: surface " << 100 * surface.share() << "%, points " << 100 * points.share()
             << "% of " << surface.outline_px << " px\n";
   EXPECT_GT(surface.outline_px, 50000u);
@@ -136,38 +154,146 @@ CloudPtr withHoles(CloudPtr cloud, const std::vector<std::pair<int, int>>& holes
   return cloud;
 }
 
-TEST(ViewMetrics, GapsCountBackgroundInsideTheClosedOutlineAndMarkWhereItIs) {
-  // A 100 x 100 px object on the background with a 4 px wide, 80 px long slit through its
-  // middle: the 12 px closing takes the slit into the outline, and only its pixels are gaps.
-  RenderedImage img;
-  img.width = 300;
-  img.height = 200;
-  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
-  auto set = [&](int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    std::uint8_t* p = img.rgb.data() + 3 * (static_cast<std::size_t>(y) * img.width + x);
-    p[0] = r, p[1] = g, p[2] = b;
-  };
-  for (int y = 0; y < img.height; ++y) {
-    for (int x = 0; x < img.width; ++x) {
-      const bool object = x >= 50 && x < 150 && y >= 50 && y < 150;
-      const bool slit = x >= 98 && x < 102 && y >= 60 && y < 140;
-      if (object && !slit) {
-        set(x, y, 200, 100, 50);
-      } else {
-        set(x, y, 41, 43, 51);
+// Two renders of one synthetic view, on the view's dark background and on white: `object(x, y)`
+// gives an object pixel's colour (the same in both) or nothing for background.
+template <typename Object>
+std::pair<RenderedImage, RenderedImage> twoRenders(int w, int h, Object object) {
+  RenderedImage dark, white;
+  for (RenderedImage* img : {&dark, &white}) {
+    img->width = w;
+    img->height = h;
+    img->rgb.resize(static_cast<std::size_t>(w) * h * 3);
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::optional<std::array<std::uint8_t, 3>> c = object(x, y);
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+      for (int k = 0; k < 3; ++k) {
+        dark.rgb[i + k] = c ? (*c)[k] : std::array<std::uint8_t, 3>{41, 43, 51}[k];
+        white.rgb[i + k] = c ? (*c)[k] : 255;
       }
     }
   }
-  const GapMeasure m = measureGaps(img);
-  EXPECT_EQ(m.outline_px, 100u * 100u);
-  EXPECT_EQ(m.gap_px, 4u * 80u);
-  ASSERT_EQ(m.gaps.size(), static_cast<std::size_t>(img.width) * img.height);
-  std::size_t marked = 0;
-  for (char g : m.gaps) marked += g != 0;
-  EXPECT_EQ(marked, m.gap_px);
-  EXPECT_TRUE(m.gaps[100 * img.width + 99]);   // in the slit
-  EXPECT_FALSE(m.gaps[100 * img.width + 60]);  // on the object
-  EXPECT_FALSE(m.gaps[10 * img.width + 10]);   // outside
+  return {dark, white};
+}
+
+// Grid samples every `step` px over [x0, x1) x [y0, y1) where `keep(x, y)`, 1 mm a px in 3D
+// (z = depth(x, y)).
+template <typename Keep, typename Depth>
+std::vector<ScreenSample> screenGrid(int x0, int x1, int y0, int y1, int step, Keep keep,
+                                     Depth depth) {
+  std::vector<ScreenSample> out;
+  for (int y = y0; y < y1; y += step) {
+    for (int x = x0; x < x1; x += step) {
+      if (!keep(x, y)) continue;
+      ScreenSample s;
+      s.row = (y - y0) / step, s.col = (x - x0) / step, s.x = x, s.y = y;
+      s.pos[0] = 0.001 * x, s.pos[1] = 0.001 * y, s.pos[2] = depth(x, y);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+using Colour = std::optional<std::array<std::uint8_t, 3>>;
+constexpr std::array<std::uint8_t, 3> kOrange = {200, 100, 50};
+constexpr std::array<std::uint8_t, 3> kBackgroundDark = {41, 43, 51};  // the view's own
+
+TEST(ViewMetrics, AGapBetweenSamplesCountsAndADarkObjectPixelDoesNot) {
+  // A 100 x 100 px object with a 4 px wide, 80 px long slit through its middle, and a 20 x 20
+  // px patch the colour of the view's background (a shaded lid): the closing takes the slit into
+  // the outline; only the slit's pixels are gaps (a measure by closeness to the background's
+  // colour counted the patch too).
+  const auto [dark, white] = twoRenders(300, 200, [](int x, int y) -> Colour {
+    const bool object = x >= 50 && x < 150 && y >= 50 && y < 150;
+    const bool slit = x >= 98 && x < 102 && y >= 60 && y < 140;
+    const bool lid = x >= 60 && x < 80 && y >= 60 && y < 80;
+    if (!object || slit) return std::nullopt;
+    return lid ? kBackgroundDark : kOrange;
+  });
+  const auto all = [](int, int) { return true; };
+  const std::vector<ScreenSample> samples =
+      screenGrid(50, 150, 50, 150, 4, all, [](int, int) { return 0.0; });
+  for (const GapMeasure& m : {measureGaps(dark, white), measureGaps(dark, white, samples)}) {
+    EXPECT_EQ(m.outline_px, 100u * 100u);
+    EXPECT_EQ(m.background_px, 4u * 80u);
+    EXPECT_EQ(m.gap_px, 4u * 80u);
+    ASSERT_EQ(m.gaps.size(), 300u * 200u);
+    std::size_t marked = 0;
+    for (char g : m.gaps) marked += g == 1;
+    EXPECT_EQ(marked, m.gap_px);
+    EXPECT_EQ(m.gaps[100 * 300 + 99], 1);  // in the slit
+    EXPECT_EQ(m.gaps[70 * 300 + 70], 0);   // the dark patch
+    EXPECT_EQ(m.gaps[10 * 300 + 10], 0);   // outside
+  }
+  // The same two images twice, or two of a different size: no background to tell; an error.
+  EXPECT_THROW(measureGaps(dark, dark), Error);
+  RenderedImage small = white;
+  small.width = 150;
+  small.rgb.resize(150u * 200u * 3);
+  EXPECT_THROW(measureGaps(dark, small), Error);
+}
+
+// A 90 deg notch cut into the top of a square, its edges along the image's axes or along its
+// diagonals: the pixels of the notch that the closing takes into the outline.
+std::size_t notchFill(bool diagonal) {
+  const auto [dark, white] = twoRenders(200, 200, [diagonal](int x, int y) -> Colour {
+    if (x < 40 || x >= 160 || y < 40 || y >= 160) return std::nullopt;
+    const double u = x + 0.5 - 100.0, v = y + 0.5 - 40.0;  // from the notch's mouth
+    const bool notch = diagonal ? std::abs(u) < 50.0 - v : (u > -20.0 && u < 20.0 && v < 40.0);
+    if (notch) return std::nullopt;
+    return kOrange;
+  });
+  return measureGaps(dark, white).background_px;
+}
+
+TEST(ViewMetrics, TheOutlineIsClosedByADiscTheSameWhateverACornersDirection) {
+  // A disc of radius r leaves about r^2 (1 - pi / 4) ~ 31 px at a 90 deg corner (30 to 46 on
+  // the pixel grid), at any direction; a 25 x 25 px square filled nothing at a corner along the
+  // axes and a 12 px deep triangle (about 144 px) at one along the diagonals.
+  const std::size_t axes = notchFill(false), diagonal = notchFill(true);
+  std::cout << "corner fill: axes " << axes << " px, diagonal " << diagonal << " px\n";
+  EXPECT_LE(axes, 2u * 50u);  // two 90 deg corners at the notch's bottom
+  EXPECT_GE(axes, 2u * 20u);
+  EXPECT_LE(diagonal, 50u);  // one 90 deg corner at the bottom of the V
+  EXPECT_GE(diagonal, 20u);
+  // A convex shape is its own closing, also near the image's border (outside counts as empty).
+  std::vector<char> mask(50 * 50, 0);
+  for (int y = 10; y < 40; ++y) {
+    for (int x = 10; x < 45; ++x) mask[y * 50 + x] = 1;
+  }
+  EXPECT_EQ(closeByDisc(mask, 50, 50, 12), mask);
+  EXPECT_THROW(closeByDisc(mask, 50, 50, 0), Error);
+}
+
+TEST(ViewMetrics, TheObjectsOwnOpeningsAreNotGapsBetweenSamples) {
+  // A ring (a hole of 7 px radius, no sample within 9 px of its centre) and, to its right, a
+  // part 5 cm nearer the camera (a handle in front of the body: grid neighbours 12 pitches apart
+  // in 3D) with a 3 px opening before it: both are inside the closed outline, and neither lies
+  // between neighbouring samples.
+  const auto [dark, white] = twoRenders(300, 200, [](int x, int y) -> Colour {
+    if (x < 50 || x >= 170 || y < 50 || y >= 150) return std::nullopt;
+    if (std::hypot(x + 0.5 - 90.0, y + 0.5 - 100.0) < 7.0) return std::nullopt;  // the hole
+    if (x >= 143 && x < 146) return std::nullopt;  // the opening before the near part
+    return kOrange;
+  });
+  const auto ring = [](int x, int y) { return std::hypot(x - 90.0, y - 100.0) >= 9.0; };
+  const std::vector<ScreenSample> samples =
+      screenGrid(50, 170, 50, 150, 4, ring, [](int x, int) { return x >= 146 ? -0.05 : 0.0; });
+  const GapMeasure m = measureGaps(dark, white, samples);
+  EXPECT_GT(m.background_px, 400u);  // the hole (~154 px) and the opening (300 px) are inside
+  EXPECT_EQ(m.gap_px, 0u);
+  EXPECT_EQ(m.gaps[100 * 300 + 90], 2);   // the ring's hole: background, not a gap
+  EXPECT_EQ(m.gaps[100 * 300 + 144], 2);  // the opening
+  // The same samples without the depth step: the opening is between neighbouring samples, a
+  // slit in the drawn surface; the ring's hole is still not.
+  const GapMeasure flat =
+      measureGaps(dark, white, screenGrid(50, 170, 50, 150, 4, ring, [](int, int) { return 0.0; }));
+  // Rows 51 to 145: between the first and the last sample row, less the mouth's top row, where
+  // the disc reaches into the opening from outside.
+  EXPECT_EQ(flat.gap_px, 3u * 95u);
+  EXPECT_EQ(flat.gaps[100 * 300 + 144], 1);
+  EXPECT_EQ(flat.gaps[100 * 300 + 90], 2);
 }
 
 TEST(ViewSurface, SmallHolesAreFilledForDisplayButNotAcrossADepthJump) {
@@ -231,7 +357,7 @@ TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
   Shown s;
   s.view->setCloud(sphereCloud(4000));
   EXPECT_TRUE(s.view->scene()->drawnAsSplats());
-  const GapMeasure splats = measureGaps(s.frame());
+  const GapMeasure splats = s.gaps();
   std::cout << "splat gaps " << 100 * splats.share() << "%\n";
   EXPECT_GT(splats.outline_px, 50000u);
   EXPECT_LE(splats.share(), 0.02);
@@ -239,7 +365,7 @@ TEST(ViewSurface, AnUnorganizedCloudIsSplatsWithoutGaps) {
   // A dense cloud: one triangle a splat (the frame rate), still without gaps.
   s.view->setCloud(sphereCloud(12000));
   EXPECT_EQ(s.view->scene()->surfaceTriangles(), 12000u);
-  const GapMeasure dense = measureGaps(s.frame());
+  const GapMeasure dense = s.gaps();
   std::cout << "dense splat gaps " << 100 * dense.share() << "%\n";
   EXPECT_LE(dense.share(), 0.02);
 }
