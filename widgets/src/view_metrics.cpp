@@ -26,6 +26,18 @@ void checkImage(const RenderedImage& img, const char* what) {
   }
 }
 
+// Both images valid and of one size; else throws `what` + both sizes + `remedy`.
+void checkPair(const RenderedImage& a, const RenderedImage& b, const std::string& what,
+               const char* remedy) {
+  const std::string name = what.substr(0, what.find(':'));
+  checkImage(a, name.c_str());
+  checkImage(b, name.c_str());
+  if (a.width != b.width || a.height != b.height) {
+    throw Error(what + std::to_string(a.width) + " x " + std::to_string(a.height) + " and " +
+                std::to_string(b.width) + " x " + std::to_string(b.height) + " px; " + remedy);
+  }
+}
+
 // Pixels that differ from the top-left pixel (the background) by more than `tolerance`.
 std::vector<char> objectMask(const RenderedImage& img, int tolerance) {
   const std::uint8_t* bg = img.rgb.data();
@@ -121,13 +133,7 @@ void fillTriangle(const ScreenSample& a, const ScreenSample& b, const ScreenSamp
 }  // namespace
 
 std::vector<char> backgroundByTwoRenders(const RenderedImage& a, const RenderedImage& b) {
-  checkImage(a, "gap measure");
-  checkImage(b, "gap measure");
-  if (a.width != b.width || a.height != b.height) {
-    throw Error("gap measure: the two screenshots are " + std::to_string(a.width) + " x " +
-                std::to_string(a.height) + " and " + std::to_string(b.width) + " x " +
-                std::to_string(b.height) + " px; take both of the same view");
-  }
+  checkPair(a, b, "gap measure: the two screenshots are ", "take both of the same view");
   int k_max = 0, span = 0;  // the channel where the backgrounds differ most, and by how much
   for (int k = 0; k < 3; ++k) {
     const int d = static_cast<int>(a.rgb[k]) - b.rgb[k];
@@ -246,13 +252,8 @@ std::vector<ScreenSample> readScreenSamples(const std::string& path) {
 
 CoverMeasure measureCover(const RenderedImage& alone, const RenderedImage& marked, int tolerance,
                           int background_tolerance) {
-  checkImage(alone, "cover measure");
-  checkImage(marked, "cover measure");
-  if (alone.width != marked.width || alone.height != marked.height) {
-    throw Error("cover measure: the images are " + std::to_string(alone.width) + " x " +
-                std::to_string(alone.height) + " and " + std::to_string(marked.width) + " x " +
-                std::to_string(marked.height) + " px; render both with the same size and camera");
-  }
+  checkPair(alone, marked, "cover measure: the images are ",
+            "render both with the same size and camera");
   const std::vector<char> mask = objectMask(alone, background_tolerance);
   CoverMeasure m;
   for (std::size_t i = 0; i < mask.size(); ++i) {
