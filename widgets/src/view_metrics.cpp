@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <utility>
 #include <vector>
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/file_formats.h"
 
 namespace palpate::widgets {
 namespace {
@@ -229,11 +229,10 @@ GapMeasure measureGaps(const RenderedImage& a, const RenderedImage& b,
 }
 
 std::vector<ScreenSample> readScreenSamples(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read '" + path + "': no such file (palpate gui --samples-out)");
+  // The program's one JSON reader (bounded size and depth, no repeated key, no file bytes echoed).
+  const nlohmann::json j = readJsonFile(path, "samples (palpate gui --samples-out)");
   std::vector<ScreenSample> out;
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
     for (const nlohmann::json& s : j.at("samples")) {
       ScreenSample p;
       p.row = s.at(0).get<int>();
@@ -244,7 +243,7 @@ std::vector<ScreenSample> readScreenSamples(const std::string& path) {
       out.push_back(p);
     }
   } catch (const nlohmann::json::exception& e) {
-    throw Error("cannot read '" + path + "': not palpate gui --samples-out's JSON (" +
+    throw Error("samples file '" + path + "' is not palpate gui --samples-out's JSON (" +
                 std::string(e.what()) + ")");
   }
   return out;
