@@ -28,12 +28,16 @@ target_compile_definitions(palpate_app_common PUBLIC
   PALPATE_INSTALL_LIBEXECDIR="${CMAKE_INSTALL_LIBEXECDIR}"
   PALPATE_SOURCE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 palpate_target_defaults(palpate_app_common)
+palpate_glue_optimization(palpate_app_common)
+palpate_precompile(palpate_app_common ${PALPATE_PCH_CLI})
 
 add_executable(palpate ${_headless_srcs})
 target_link_libraries(palpate PRIVATE palpate_app_common palpate::core palpate::hardware
                       palpate::study palpate::study_external palpate::hardware_sim
                       palpate::study_sim)
 palpate_target_defaults(palpate)
+palpate_glue_optimization(palpate)
+palpate_precompile(palpate ${PALPATE_PCH_CLI})
 add_dependencies(palpate palpate_pcl_compute)  # loaded from beside it on first use
 install(TARGETS palpate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -43,6 +47,8 @@ if(PALPATE_BUILD_GUI)
                         palpate::study_external palpate::hardware_sim palpate::study_sim)
   set_target_properties(palpate-gui PROPERTIES AUTOMOC ON)
   palpate_target_defaults(palpate-gui)
+  palpate_glue_optimization(palpate-gui)
+  palpate_precompile(palpate-gui ${PALPATE_PCH_CLI} ${PALPATE_PCH_QT} <QMainWindow> <QDockWidget>)
   # palpate knows the drawing commands and runs palpate-gui for them; building the user's
   # `palpate` builds both.
   target_compile_definitions(palpate PRIVATE PALPATE_WITH_GUI=1)

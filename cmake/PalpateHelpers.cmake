@@ -7,6 +7,14 @@ function(palpate_target_defaults target)
   endif()
 endfunction()
 
+# Code that only drives the libraries (the command line's glue in app/, the tests' own code) is
+# compiled at -O1 in an optimized build: it spends its time parsing options and calling the
+# libraries, which keep the build type's -O3, and CLI11's and GoogleTest's inline code is
+# generated again in every file (docs/architecture.md "Build time"). Other build types keep theirs.
+function(palpate_glue_optimization target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+endfunction()
+
 # A library per folder: sources from <folder>/src, public headers in <folder>/include.
 function(palpate_add_library name alias)
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -39,6 +47,12 @@ endfunction()
 # includes them through palpate/core/types.h. Each target parses the headers it is given once.
 # The fuzz build (clang, its own targets) uses none.
 set(PALPATE_PCH_HEADERS <pcl/point_types.h> <pcl/point_cloud.h> <Eigen/Geometry>)
+# What the command line (app/) and the drawing part (widgets/ with VTK and QCustomPlot, and
+# palpate-gui) add to it.
+set(PALPATE_PCH_CLI <CLI/CLI.hpp> <nlohmann/json.hpp>)
+set(PALPATE_PCH_QT <nlohmann/json.hpp> <QWidget> <QVBoxLayout> <QLabel> <QPushButton> <QTimer>)
+set(PALPATE_PCH_VTK <vtkNew.h> <vtkSmartPointer.h> <vtkRenderer.h> <vtkPolyData.h> <vtkActor.h>
+    <qcustomplot.h>)
 function(palpate_precompile target)
   target_precompile_headers(${target} PRIVATE ${PALPATE_PCH_HEADERS} ${ARGN})
 endfunction()

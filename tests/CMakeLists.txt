@@ -8,10 +8,13 @@ set(PALPATE_SAMPLES ${CMAKE_SOURCE_DIR}/resources/samples)
 # One test executable per library folder: tests/<lib>/test_*.cpp, labelled <lib>, linked with the
 # libraries given. SLOW <regex> marks the test cases whose full names match as long: they run the
 # palpate binary for minutes (kill-and-resume drills, the paper study's soak). They get the label
-# "slow" as well, their own TIMEOUT (PALPATE_SLOW_TEST_TIMEOUT s), RUN_SERIAL (nothing else runs
-# beside them, so a parallel `ctest -j` cannot starve them of the cores) and one RESOURCE_LOCK
-# (never two at once). `ctest -LE slow` leaves them out; scripts/test runs everything.
+# "slow" as well, their own TIMEOUT (PALPATE_SLOW_TEST_TIMEOUT s) and one RESOURCE_LOCK (never two
+# at once; each runs one process at a time, so the other tests run beside it: none of them
+# depends on timing). `ctest -LE slow` leaves them out; scripts/test runs everything.
 set(PALPATE_SLOW_TEST_TIMEOUT 3600 CACHE STRING "Timeout of each slow test (s)")
+# `scripts/test` builds this: every suite and what the suites run (palpate, palpate-gui, the PCL
+# module), not the benchmarks (CI builds those after the tests, .ci/run).
+add_custom_target(palpate_tests)
 function(palpate_add_test_suite lib)
   cmake_parse_arguments(A "" "SLOW" "" ${ARGN})
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/test_*.cpp
@@ -29,8 +32,10 @@ function(palpate_add_test_suite lib)
     PALPATE_TEST_DATA="${PALPATE_TEST_DATA}" PALPATE_SAMPLES="${PALPATE_SAMPLES}"
     PALPATE_BINARY="$<TARGET_FILE:palpate>")
   palpate_target_defaults(${_target})
+  palpate_glue_optimization(${_target})
   palpate_link_pcl_compute(${_target})
   palpate_precompile(${_target} <gtest/gtest.h>)
+  add_dependencies(palpate_tests ${_target})
   add_dependencies(${_target} palpate)  # CLI tests run the executable
   gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${lib})
   if(A_SLOW)
@@ -41,7 +46,7 @@ function(palpate_add_test_suite lib)
       "foreach(_t IN LISTS ${_target}_TESTS)\n"
       "  if(_t MATCHES \"${A_SLOW}\")\n"
       "    set_tests_properties(\${_t} PROPERTIES LABELS \"${lib};slow\"\n"
-      "      TIMEOUT ${PALPATE_SLOW_TEST_TIMEOUT} RUN_SERIAL TRUE RESOURCE_LOCK palpate_slow)\n"
+      "      TIMEOUT ${PALPATE_SLOW_TEST_TIMEOUT} RESOURCE_LOCK palpate_slow)\n"
       "  endif()\n"
       "endforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_script})
@@ -71,6 +76,7 @@ if(PALPATE_BUILD_GUI)  # the drawing commands' part (docs/architecture.md "The t
 endif()
 if(PALPATE_BUILD_GUI)
   palpate_add_test_suite(widgets palpate::widgets palpate::study_sim Qt5::Test)
+  target_precompile_headers(palpate_widgets_tests PRIVATE ${PALPATE_PCH_QT} <QTest>)
   # The main window's tests (test_main_window.cpp) build the desktop tool's window itself; its
   # resource paths come from tests/widgets/gui_resources_util.cpp (the source tree's resources/).
   target_sources(palpate_widgets_tests PRIVATE

@@ -29,5 +29,8 @@ target_link_libraries(palpate_widgets
 # VTK headers are third-party: keep their warnings out of ours.
 get_target_property(_vtk_inc VTK::CommonCore INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(palpate_widgets SYSTEM PRIVATE ${_vtk_inc})
+# The headers nearly every file here parses (Qt's widgets, VTK's data and rendering basics,
+# QCustomPlot's one large header), once per target (cmake/PalpateHelpers.cmake).
+palpate_precompile(palpate_widgets ${PALPATE_PCH_QT} ${PALPATE_PCH_VTK})
 # Registers VTK's object-factory overrides (OpenGL2 render window, FreeType text, ...).
 vtk_module_autoinit(TARGETS palpate_widgets MODULES ${VTK_LIBRARIES})

@@ -15,11 +15,11 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/common/transforms.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
-#include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/convex_hull.h>
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
@@ -75,6 +75,40 @@ struct PlaneFit {
   pcl::PointCloud<pcl::PointXYZ>::Ptr inliers_sparse;
 };
 
+// RANSAC for a plane (perpendicular to `up` within max_plane_tilt when given), the coefficients
+// refined on its inliers and the inliers selected again with them: what pcl::SACSegmentation
+// does for SACMODEL_(PERPENDICULAR_)PLANE with SAC_RANSAC and optimized coefficients, step for
+// step and with its fixed seed, without instantiating every other model it knows
+// (docs/architecture.md "Build time"). Empty `inliers` and `coeffs` when no model was found.
+void ransacPlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const ScenePrep& p,
+                 const std::optional<Eigen::Vector3d>& up, pcl::PointIndices& inliers,
+                 pcl::ModelCoefficients& coeffs) {
+  pcl::Indices all(cloud->size());
+  std::iota(all.begin(), all.end(), 0);
+  pcl::SampleConsensusModel<pcl::PointXYZ>::Ptr model;
+  if (up) {
+    auto perpendicular =
+        std::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(
+            cloud, all, /*random=*/false);
+    perpendicular->setAxis(up->normalized().cast<float>());
+    perpendicular->setEpsAngle(p.max_plane_tilt);
+    model = perpendicular;
+  } else {
+    model = std::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud, all, false);
+  }
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, p.plane_distance);
+  if (p.plane_iterations != -1) ransac.setMaxIterations(p.plane_iterations);
+  inliers.indices.clear();
+  coeffs.values.clear();
+  if (!ransac.computeModel(0)) return;
+  ransac.getInliers(inliers.indices);
+  Eigen::VectorXf coarse(model->getModelSize()), refined(model->getModelSize());
+  ransac.getModelCoefficients(coarse);
+  model->optimizeModelCoefficients(inliers.indices, coarse, refined);
+  coeffs.values.assign(refined.data(), refined.data() + refined.size());
+  model->selectWithinDistance(refined, p.plane_distance, inliers.indices);
+}
+
 // RANSAC for a plane whose normal is within max_tilt of `up`, on a voxelized copy, refined by a
 // least-squares fit on all inliers of the full cloud.
 PlaneFit fitTablePlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& xyz, const ScenePrep& p,
@@ -90,22 +124,9 @@ PlaneFit fitTablePlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& xyz, const Sce
     *sparse = *xyz;
   }
   if (sparse->size() < 3) throw Error("scene: fewer than 3 distinct points; no table plane");
-  pcl::SACSegmentation<pcl::PointXYZ> sac;
-  sac.setMethodType(pcl::SAC_RANSAC);
-  if (up) {
-    sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    sac.setAxis(up->normalized().cast<float>());
-    sac.setEpsAngle(p.max_plane_tilt);
-  } else {
-    sac.setModelType(pcl::SACMODEL_PLANE);
-  }
-  sac.setDistanceThreshold(p.plane_distance);
-  sac.setMaxIterations(p.plane_iterations);
-  sac.setOptimizeCoefficients(true);
-  sac.setInputCloud(sparse);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coeffs;
-  sac.segment(inliers, coeffs);
+  ransacPlane(sparse, p, up, inliers, coeffs);
   if (inliers.indices.size() < 3 || coeffs.values.size() != 4) {
     throw Error(std::string("scene: no table plane found") +
                 (up ? " within " + std::to_string(p.max_plane_tilt * 180.0 / M_PI) +
