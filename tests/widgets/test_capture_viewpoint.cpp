@@ -45,7 +45,7 @@ Capture capture(const Eigen::Vector3d& eye, bool flat) {
 }
 
 TEST(CaptureViewpoint, TheCameraOfASyntheticCaptureIsRecovered) {
-  for (const Eigen::Vector3d eye :
+  for (const Eigen::Vector3d& eye :
        {Eigen::Vector3d(0.0, -0.35, 0.40), Eigen::Vector3d(0.3, 0.2, 0.5)}) {
     const Capture c = capture(eye, false);
     const auto vp = captureViewpoint(c.pos, c.row, c.col);
