@@ -271,11 +271,16 @@ Mesh meshFromPcl(const std::string& path, const pcl::PolygonMesh& pm) {
 
 // Runs one of PCL's parsers: besides its return code, a parser may throw on malformed text (its
 // OBJ reader indexes an 'mtllib' line's words with vector::at: std::out_of_range, found by
-// fuzz_cloud_io), which becomes the file's error. Out of memory stays itself (main's message).
+// fuzz_cloud_io), which becomes the file's error. Out of memory stays itself (main's message):
+// a thrown std::bad_alloc, and a failure with errno ENOMEM (PCL maps a binary file's data, and
+// returns -1 when the address-space limit refuses the mapping; docs/robustness.md).
 template <typename Parse>
 int parseWithPcl(const std::string& path, Parse parse) {
   try {
-    return parse();
+    errno = 0;
+    const int rc = parse();
+    if (rc < 0 && errno == ENOMEM) throw std::bad_alloc();
+    return rc;
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const Error&) {
