@@ -42,7 +42,7 @@ function(palpate_link_pcl_compute target)
   target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:palpate_no_as_needed,palpate_pcl_compute>")
 endfunction()
 
-# Precompiled headers (BENCHMARKS.md, "Build time"): PCL's point types alone are about a sixth of
+# Precompiled headers (docs/architecture.md "Build time"): PCL's point types alone are about a sixth of
 # a test file's compile time, and nearly every file of core, hardware, study and the tests
 # includes them through palpate/core/types.h. Each target parses the headers it is given once.
 # The fuzz build (clang, its own targets) uses none.
