@@ -135,10 +135,10 @@ void runGrasps(const GraspsOptions& o) {
   // approach (> 0: the material lies towards the fingertips) and the median pad coverage.
   if (!pool.grasps.empty()) {
     std::vector<double> offset, coverage;
-    for (const Grasp& g : pool.grasps) {
-      const PadFootprint f = padFootprint(cloud, g, hand);
-      if (std::isfinite(f.offset_m)) offset.push_back(f.offset_m);
-      coverage.push_back(g.scores.pad_coverage);
+    const std::vector<PadFootprint> pads = padFootprints(cloud, pool.grasps, hand, params.threads);
+    for (std::size_t i = 0; i < pool.grasps.size(); ++i) {
+      if (std::isfinite(pads[i].offset_m)) offset.push_back(pads[i].offset_m);
+      coverage.push_back(pool.grasps[i].scores.pad_coverage);
     }
     auto median = [](std::vector<double> v) {
       if (v.empty()) return std::nan("");
@@ -173,8 +173,7 @@ const RegisterCommand kRegister("grasps", [](CLI::App& parent) {
   }
   cmd->add_option("--hand", o->hand, "Gripper geometry JSON (default: Robotiq Hand-E with pads)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--units", o->units, "Units of the file: m or mm")
-      ->capture_default_str();
+  cmd->add_option("--units", o->units, "Units of the file: m or mm")->capture_default_str();
   cmd->add_option("--table", o->table,
                   "Table plane 'a,b,c,d' in the cloud's frame (default z = 0)");
   cmd->add_flag("--no-table", o->no_table, "No table: skip the table check");

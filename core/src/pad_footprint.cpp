@@ -5,7 +5,10 @@
 #include <limits>
 #include <vector>
 
+#include <omp.h>
+
 #include "palpate/core/error.h"
+#include "parallel_failure.h"
 
 namespace palpate {
 
@@ -44,6 +47,20 @@ PadFootprint padFootprint(const Cloud& object, const Grasp& grasp, const HandGeo
   for (char h : hit) covered += h != 0;
   out.coverage = static_cast<double>(covered) / static_cast<double>(hit.size());
   out.offset_m = out.points > 0 ? 0.5 * (lo + hi) : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+std::vector<PadFootprint> padFootprints(const Cloud& object, const std::vector<Grasp>& grasps,
+                                        const HandGeometry& hand, int threads,
+                                        const PadFootprintParams& params) {
+  std::vector<PadFootprint> out(grasps.size());
+  detail::ParallelFailure failure;
+#pragma omp parallel for schedule(dynamic, 8) \
+    num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(grasps.size()); ++i) {
+    failure.run([&] { out[i] = padFootprint(object, grasps[i], hand, params); });
+  }
+  failure.rethrow();
   return out;
 }
 

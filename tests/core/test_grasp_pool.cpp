@@ -12,6 +12,7 @@
 #include "palpate/core/cloud_io.h"
 #include "palpate/core/error.h"
 #include "palpate/core/grasp_pool.h"
+#include "palpate/core/pad_footprint.h"
 #include "palpate/core/scene.h"
 
 namespace palpate {
@@ -266,6 +267,28 @@ TEST(GraspPool, SameSeedGivesTheSamePoolForAnyThreadCount) {
   };
   EXPECT_TRUE(samePools(generateGraspPool(*krylon, {}, p1, hook),
                         generateGraspPool(*krylon, {}, p2, hook)));
+}
+
+// The footprints of a whole pool (the grasps command's summary) are each grasp's own, in order,
+// whatever the thread count; bad params throw from the workers as from one call.
+TEST(GraspPool, EveryGraspsPadFootprintInParallelIsItsOwn) {
+  const CloudPtr krylon = krylonOnTable();
+  const GraspPool pool = generateGraspPool(*krylon, {}, {});
+  ASSERT_GT(pool.grasps.size(), 100u);
+  const HandGeometry hand = robotiqHandE();
+  for (int threads : {1, 2, 3}) {
+    const std::vector<PadFootprint> all = padFootprints(*krylon, pool.grasps, hand, threads);
+    ASSERT_EQ(all.size(), pool.grasps.size());
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const PadFootprint one = padFootprint(*krylon, pool.grasps[i], hand);
+      EXPECT_EQ(all[i].coverage, one.coverage) << i;
+      EXPECT_EQ(all[i].points, one.points) << i;
+      EXPECT_TRUE(all[i].offset_m == one.offset_m ||
+                  (std::isnan(all[i].offset_m) && std::isnan(one.offset_m)))
+          << i;
+    }
+  }
+  EXPECT_THROW(padFootprints(*krylon, pool.grasps, hand, 2, {0, 10, 0.002}), Error);
 }
 
 TEST(GraspPool, CloudWithoutNormalsGetsThemComputedOutward) {

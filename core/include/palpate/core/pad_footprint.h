@@ -4,6 +4,7 @@
 // object cloud and the grasp frame alone, so it measures any pool (ours, GPD's, an older build's).
 
 #include <cstddef>
+#include <vector>
 
 #include "palpate/core/hand_geometry.h"
 #include "palpate/core/types.h"
@@ -31,5 +32,11 @@ struct PadFootprint {
 // Throws palpate::Error for bad params.
 PadFootprint padFootprint(const Cloud& object, const Grasp& grasp, const HandGeometry& hand,
                           const PadFootprintParams& params = {});
+
+// padFootprint of each grasp, in their order, on `threads` OpenMP threads (0: OpenMP's default);
+// the same values for any number of threads. Throws as padFootprint does.
+std::vector<PadFootprint> padFootprints(const Cloud& object, const std::vector<Grasp>& grasps,
+                                        const HandGeometry& hand, int threads = 0,
+                                        const PadFootprintParams& params = {});
 
 }  // namespace palpate
