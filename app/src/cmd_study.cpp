@@ -8,12 +8,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "cli_common.h"
 #include "command_registry.h"
 #include "method_flags.h"
 #include "palpate/core/error.h"
+#include "palpate/study/annotation_task.h"
 #include "palpate/study/backend_registry.h"
 #include "palpate/study/export.h"
 #include "palpate/study/external/external_backend.h"
@@ -209,9 +211,19 @@ void runNew(const StudyOptions& o) {
   const std::string dir = storeDir(o);
   SessionStore::create(dir, def);
   const std::size_t n = def.objects.size() * def.trials_per_object * def.participants.size();
+  // Each task has its own trials (docs/method.md "Annotation"): one per object, trial and
+  // participant.
+  std::string per_task;
+  if (def.hasTask(Task::kGrasps) && def.hasTask(Task::kAnnotation)) {
+    per_task = " x 2 tasks = " + std::to_string(2 * n) + " trials (" + std::to_string(n) +
+               " grasp, " + std::to_string(n) + " annotation)";
+  } else {
+    per_task = " = " + std::to_string(n) +
+               (def.hasTask(Task::kAnnotation) ? " annotation trials" : " trials");
+  }
   std::cout << "created study '" << def.title << "': " << def.objects.size() << " object(s) x "
             << def.trials_per_object << " trial(s) x " << def.participants.size()
-            << " participant(s) = " << n << " trials -> " << dir << "\n";
+            << " participant(s)" << per_task << " -> " << dir << "\n";
 }
 
 // A trial at its execution step whose plan.json is in the store waits for the external runner
@@ -222,6 +234,44 @@ std::string waitingPlan(const SessionStore& store, const TrialRow& t) {
       fs::path(store.dir()) / "execution" / ("trial_" + std::to_string(t.id)) / "plan.json";
   std::error_code ec;
   return fs::is_regular_file(plan, ec) ? fs::absolute(plan).lexically_normal().string() : "";
+}
+
+// The annotation task's trials (study/annotation_task.h): counted per participant into
+// `participants` (an "annotation" object beside the grasp trials' counts) and in all; the one
+// being painted named in `current` when no grasp trial is in progress.
+struct AnnotationCounts {
+  std::size_t total = 0, done = 0;
+};
+AnnotationCounts countAnnotationTrials(const SessionStore& store, nlohmann::json& participants,
+                                       std::string& current) {
+  AnnotationCounts all;
+  std::map<std::string, nlohmann::json> per;
+  for (const AnnotationTrialRow& t : annotationTrials(store)) {
+    ++all.total;
+    nlohmann::json& c = per[t.participant];
+    if (c.is_null()) c = {{"done", 0}, {"pending", 0}, {"in_progress", 0}};
+    switch (t.status) {
+      case AnnotationStatus::kDone:
+        ++all.done;
+        c["done"] = c["done"].get<int>() + 1;
+        break;
+      case AnnotationStatus::kPending:
+        c["pending"] = c["pending"].get<int>() + 1;
+        break;
+      case AnnotationStatus::kActive:
+        c["in_progress"] = c["in_progress"].get<int>() + 1;
+        if (current.empty()) {
+          current = t.participant + " " + t.object + " annotation " +
+                    std::to_string(t.trial_index + 1) + " (being painted)";
+        }
+        break;
+    }
+  }
+  for (nlohmann::json& p : participants) {
+    const auto it = per.find(p["id"].get<std::string>());
+    if (it != per.end()) p["annotation"] = it->second;
+  }
+  return all;
 }
 
 void runStatus(const StudyOptions& o) {
@@ -280,10 +330,13 @@ void runStatus(const StudyOptions& o) {
     pj["in_progress"] = active;
     participants.push_back(pj);
   }
+  const AnnotationCounts annotation = countAnnotationTrials(store, participants, current);
   nlohmann::json j = {{"store", dir},
                       {"schema_version", store.schemaVersion()},
                       {"trials", total},
                       {"finished", finished},
+                      {"annotation_trials", annotation.total},
+                      {"annotation_finished", annotation.done},
                       {"sessions", store.sessionCount()},
                       {"participants", participants},
                       {"integrity", store.integrityCheck()}};
@@ -293,7 +346,11 @@ void runStatus(const StudyOptions& o) {
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << finished << " of " << total << " trials finished"
+    std::cout << finished << " of " << total << (annotation.total ? " grasp" : "")
+              << " trials finished"
+              << (annotation.total ? ", " + std::to_string(annotation.done) + " of " +
+                                         std::to_string(annotation.total) + " annotation trials"
+                                   : "")
               << (current.empty() ? "" : "; in progress: " + current) << " (" << dir << ")\n";
   }
   if (!damaged.empty()) {

@@ -104,6 +104,33 @@ TEST(AnnotationTask, AnnotationOnlyStudyHasAnnotationTrialsOnly) {
   EXPECT_EQ(trials[6].participant, "P02");
 }
 
+// `study new` and `study status` count the annotation trials (they said "0 of 0 trials
+// finished" for an annotation study, before and after its run).
+TEST(AnnotationTask, NewAndStatusCountTheAnnotationTrials) {
+  const TempDir dir;
+  const std::string yaml = testing::writeFile(dir / "a.yaml", oneObjectYaml());
+  const std::string store = dir / "store";
+  auto r = palpate::testing::runCli("study new " + yaml + " --store " + store);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("2 participant(s) = 2 annotation trials"));
+  r = palpate::testing::runCli("study status " + yaml + " --store " + store);
+  EXPECT_THAT(r.output, HasSubstr("0 of 0 grasp trials finished, 0 of 2 annotation trials"));
+  ASSERT_EQ(palpate::testing::runCli("study run " + yaml + " --store " + store).code, 0);
+  r = palpate::testing::runCli("study status " + yaml + " --store " + store);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("0 of 0 grasp trials finished, 2 of 2 annotation trials"));
+  r = palpate::testing::runCli("study status " + yaml + " --store " + store + " --json");
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j.at("annotation_trials"), 2);
+  EXPECT_EQ(j.at("annotation_finished"), 2);
+  EXPECT_EQ(j.at("participants").at(0).at("annotation").at("done"), 1);
+  // Both tasks: the grasp trials and the annotation trials, each counted.
+  const std::string both =
+      testing::writeFile(dir / "b.yaml", oneObjectYaml("tasks: [grasps, annotation]\n"));
+  r = palpate::testing::runCli("study new " + both + " --store " + (dir / "both"));
+  EXPECT_THAT(r.output, HasSubstr("x 2 tasks = 4 trials (2 grasp, 2 annotation)")) << r.output;
+}
+
 TEST(AnnotationTask, StrokesAreCheckedCommittedAndReplayed) {
   const TempDir dir;
   const StudyDefinition def = parseStudyDefinition(oneObjectYaml(), dir / "s.yaml");
