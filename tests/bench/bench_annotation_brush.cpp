@@ -18,9 +18,8 @@
 #include "palpate/widgets/annotation_brush.h"
 #include "palpate/widgets/annotation_tool.h"
 #include "palpate/widgets/cloud_view.h"
-#include "palpate/widgets/gl_support.h"
 #include "palpate/widgets/grasp_list_model.h"
-#include "palpate/widgets/offscreen_render.h"
+#include "qt_bench.h"
 
 namespace {
 
@@ -72,11 +71,7 @@ void BM_BrushOccluder(benchmark::State& state) {
 BENCHMARK(BM_BrushOccluder)->Arg(20000)->Unit(benchmark::kMillisecond);
 
 void BM_LiveBrushMove(benchmark::State& state) {
-  std::string why;
-  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
-    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
-    return;
-  }
+  if (palpate::bench::skippedWithoutGl(state)) return;
   GraspListModel model;
   CloudView view(&model);
   view.resize(1280, 800);
@@ -123,12 +118,4 @@ BENCHMARK(BM_LiveBrushMove)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  setVtkDefaultSurfaceFormat();
-  QApplication app(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return palpate::bench::runQtBenchmarks(argc, argv); }

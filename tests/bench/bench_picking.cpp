@@ -31,10 +31,9 @@
 #include "../common/saliency_shapes.h"
 #include "palpate/widgets/cloud_view.h"
 #include "palpate/widgets/demo_pool.h"
-#include "palpate/widgets/gl_support.h"
 #include "palpate/widgets/grasp_list_model.h"
-#include "palpate/widgets/offscreen_render.h"
 #include "palpate/widgets/subject_selection.h"
+#include "qt_bench.h"
 
 namespace {
 
@@ -157,11 +156,7 @@ struct ViewFixture {
 };
 
 void BM_ClickToModel(benchmark::State& state) {
-  std::string why;
-  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
-    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
-    return;
-  }
+  if (palpate::bench::skippedWithoutGl(state)) return;
   ViewFixture f;
   f.view->hide();  // no frame is drawn: pick + command + model + glyph rebuild only
   std::size_t k = 0;
@@ -174,11 +169,7 @@ void BM_ClickToModel(benchmark::State& state) {
 BENCHMARK(BM_ClickToModel)->Unit(benchmark::kMillisecond);
 
 void BM_ClickToFrame(benchmark::State& state) {
-  std::string why;
-  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
-    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
-    return;
-  }
+  if (palpate::bench::skippedWithoutGl(state)) return;
   ViewFixture f;
   std::size_t k = 0;
   for (auto _ : state) f.click(k++);  // press, release, pick, command, rebuild, Render()
@@ -187,11 +178,7 @@ void BM_ClickToFrame(benchmark::State& state) {
 BENCHMARK(BM_ClickToFrame)->Unit(benchmark::kMillisecond)->Iterations(40);
 
 void BM_SubjectFrame(benchmark::State& state) {
-  std::string why;
-  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
-    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
-    return;
-  }
+  if (palpate::bench::skippedWithoutGl(state)) return;
   ViewFixture f;
   f.view->setOverlayVisible(Overlay::kAlgorithmPicks, false);  // subject mode
   f.view->scene()->setDepthShading(state.range(0) != 0);
@@ -226,11 +213,7 @@ struct FrameClock {
 };
 
 void BM_SubjectDrag(benchmark::State& state) {
-  std::string why;
-  if (!xDisplayAvailable(&why) || !probeOpenGl().available) {
-    state.SkipWithError(("needs an X display with OpenGL: " + why).c_str());
-    return;
-  }
+  if (palpate::bench::skippedWithoutGl(state)) return;
   GraspListModel model;
   CloudView view(&model);
   view.resize(1280, 800);
@@ -292,12 +275,4 @@ BENCHMARK(BM_SubjectDrag)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  setVtkDefaultSurfaceFormat();
-  QApplication app(argc, argv);
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return palpate::bench::runQtBenchmarks(argc, argv); }
