@@ -320,13 +320,8 @@ std::size_t measureCoverage(const Cloud& object, const HandGeometry& hand, const
                                     ? detail::thinToCubes(object, params.coverage_thinning)
                                     : detail::Thinning{};
   const Cloud& measured = thin.reduced ? thin.cloud : object;
-  detail::ParallelFailure coverage_failure;
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threads)
-  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(grasps.size()); ++i) {
-    coverage_failure.run(
-        [&] { grasps[i].scores.pad_coverage = padFootprint(measured, grasps[i], hand).coverage; });
-  }
-  coverage_failure.rethrow();
+  const std::vector<PadFootprint> pads = padFootprints(measured, grasps, hand, threads);
+  for (std::size_t i = 0; i < grasps.size(); ++i) grasps[i].scores.pad_coverage = pads[i].coverage;
   return thin.reduced ? thin.cloud.size() : unthinned;
 }
 
