@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "palpate/core/error.h"
+#include "palpate/core/safe_files.h"
 #include "palpate/widgets/cloud_view.h"
 
 namespace palpate::app {
@@ -132,20 +132,14 @@ std::vector<double> readPointProperty(const std::string& path, const std::string
 
 namespace {
 
-// Writes `text` to `path` through a temporary file, so a reader never sees half a file.
+// Writes `text` to `path` as core writes every output (whole or not at all, safe_files.h); a
+// failure names the option and the reason.
 void replaceWithJson(const std::string& path, const std::string& text, const char* option) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text << "\n";
-    if (!out) {
-      throw Error(std::string("cannot write ") + option + " '" + path +
-                  "' (folder missing, disk full?)");
-    }
+  try {
+    writeTextAtomically(path, text + "\n");
+  } catch (const Error& e) {
+    throw Error(std::string(option) + ": " + e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(std::string("cannot write ") + option + " '" + path + "': " + ec.message());
 }
 
 }  // namespace
