@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -245,31 +246,23 @@ struct AnnotationCounts {
 AnnotationCounts countAnnotationTrials(const SessionStore& store, nlohmann::json& participants,
                                        std::string& current) {
   AnnotationCounts all;
-  std::map<std::string, nlohmann::json> per;
+  std::map<std::string, std::array<int, 3>> per;  // per participant: by AnnotationStatus
   for (const AnnotationTrialRow& t : annotationTrials(store)) {
     ++all.total;
-    nlohmann::json& c = per[t.participant];
-    if (c.is_null()) c = {{"done", 0}, {"pending", 0}, {"in_progress", 0}};
-    switch (t.status) {
-      case AnnotationStatus::kDone:
-        ++all.done;
-        c["done"] = c["done"].get<int>() + 1;
-        break;
-      case AnnotationStatus::kPending:
-        c["pending"] = c["pending"].get<int>() + 1;
-        break;
-      case AnnotationStatus::kActive:
-        c["in_progress"] = c["in_progress"].get<int>() + 1;
-        if (current.empty()) {
-          current = t.participant + " " + t.object + " annotation " +
-                    std::to_string(t.trial_index + 1) + " (being painted)";
-        }
-        break;
+    all.done += t.status == AnnotationStatus::kDone;
+    ++per[t.participant][static_cast<int>(t.status)];
+    if (t.status == AnnotationStatus::kActive && current.empty()) {
+      current = t.participant + " " + t.object + " annotation " +
+                std::to_string(t.trial_index + 1) + " (being painted)";
     }
   }
   for (nlohmann::json& p : participants) {
     const auto it = per.find(p["id"].get<std::string>());
-    if (it != per.end()) p["annotation"] = it->second;
+    if (it == per.end()) continue;
+    const std::array<int, 3>& n = it->second;
+    p["annotation"] = {{"done", n[static_cast<int>(AnnotationStatus::kDone)]},
+                       {"pending", n[static_cast<int>(AnnotationStatus::kPending)]},
+                       {"in_progress", n[static_cast<int>(AnnotationStatus::kActive)]}};
   }
   return all;
 }
