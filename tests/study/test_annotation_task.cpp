@@ -31,15 +31,17 @@ using testing::errorOf;
 using ::testing::HasSubstr;
 using testing::TempDir;
 
+// The participants of the annotation studies here: two scripted annotators.
+const std::string kTwoAnnotators =
+    "participants:\n"
+    "  - {id: A1, kind: scripted, script: \"annotate:curvature_decile\"}\n"
+    "  - {id: A2, kind: scripted, script: \"annotate:normal_edges\"}\n";
+
 // One object, one trial, two scripted annotators.
 std::string oneObjectYaml(const std::string& tasks = "tasks: [annotation]\n") {
   return "palpate_study: 1\ntitle: Annotation\nseed: 11\nbackend: sim\ntrials_per_object: 1\n"
          "objects:\n  - {name: mug, mesh: " +
-         testing::ycb("025_mug.ply") +
-         "}\nparticipants:\n"
-         "  - {id: A1, kind: scripted, script: \"annotate:curvature_decile\"}\n"
-         "  - {id: A2, kind: scripted, script: \"annotate:normal_edges\"}\n" +
-         tasks;
+         testing::ycb("025_mug.ply") + "}\n" + kTwoAnnotators + tasks;
 }
 
 std::unique_ptr<Annotator> byScript(const ParticipantRow& p) {
@@ -278,11 +280,7 @@ std::string paperAnnotationYaml() {
     text.replace(at, 4, " " + (studies.parent_path() / "").string());
   }
   text = text.substr(0, text.find("\nparticipants:"));
-  return text +
-         "\nparticipants:\n"
-         "  - {id: A1, kind: scripted, script: \"annotate:curvature_decile\"}\n"
-         "  - {id: A2, kind: scripted, script: \"annotate:normal_edges\"}\n"
-         "tasks: [annotation]\n";
+  return text + "\n" + kTwoAnnotators + "tasks: [annotation]\n";
 }
 
 TEST(AnnotationStudy, PaperStudyRunsHeadlessAndItsExportsRecomputeEveryAuc) {
